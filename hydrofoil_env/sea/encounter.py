@@ -129,3 +129,17 @@ def band_holding(
     lo = float(np.interp(tail, cum, omega_e_centres))
     hi = float(np.interp(cum[-1] - tail, cum, omega_e_centres))
     return lo, hi
+
+
+def encounter_psd_hz(spectrum: WaveSpectrum, f_hz: np.ndarray, speed: float, heading: float) -> np.ndarray:
+    """Encounter elevation PSD per Hz, 2 pi S_e(2 pi f) [m^2/Hz], at increasing frequencies ``f_hz`` [Hz].
+
+    Each value is the bin average over a bin centred on the frequency (midpoint edges), so the
+    result is finite at the following-sea fold and comparable with a Welch estimate.
+    """
+    f = np.asarray(f_hz, dtype=float)
+    if f.size < 2:
+        raise ValueError("f_hz needs at least two frequencies")
+    mid = 0.5 * (f[1:] + f[:-1])
+    edges = np.concatenate(([max(0.0, f[0] - (mid[0] - f[0]))], mid, [f[-1] + (f[-1] - mid[-1])]))
+    return 2.0 * math.pi * encounter_spectrum(spectrum, 2.0 * math.pi * edges, speed, heading)
