@@ -1,0 +1,1 @@
+"""Classical baselines: the paper's automatic control system as a policy."""

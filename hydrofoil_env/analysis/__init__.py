@@ -1,0 +1,1 @@
+"""Analysis: signal tools (spectra, RMS) that import nothing of the simulator."""

@@ -1,0 +1,1 @@
+"""Console scripts (faces over the library)."""

@@ -7,7 +7,6 @@ paper's validation sea: Hs = 2.5 m, the Neumann sea of a 20.35 kn wind.
 
 from __future__ import annotations
 
-
 from ..constants import KNOT
 from .spectra import WaveSpectrum, make_spectrum, neumann_wind_for_hs
 
