@@ -1,0 +1,852 @@
+"""Shaped-noise random sea (paper "Random Sea", eqs 11-16): white noise through fitted filters.
+
+The paper generates the random sea by passing white Gaussian noise through stable rational filters
+whose squared magnitude is the *encounter* spectrum (eq 15), with the orbital velocities produced by
+filters that keep the per-frequency phase relations (W leads H by 90 deg, U lags W by 90 deg,
+eq 12 and text) and with the foils seeing the height sensor's sea displaced in time (eq 16).
+
+Method here:
+
+1. Targets (eqs 13-14), bin-averaged and m0-conserving on log-spaced encounter-frequency bins:
+   elevation S_e(omega_e) from :func:`~hydrofoil_env.sea.encounter.encounter_spectrum`; velocity
+   spectra at depth s0, |W_e|^2 = |U_e|^2 = sum_i omega_i^2 exp(-2 k_i s0) S(omega_i) / |J_i|
+   (k = omega^2 / g, all roots omega_i of the encounter map).
+2. Phase relations, from one Airy component zeta = a cos(phi), u = a omega e^{-k s0} cos(phi),
+   w = a omega e^{-k s0} sin(phi), phi = k.x - omega t + eps, evaluated at a point moving with the
+   craft: phi = -omega_e,s t + const with the signed encounter frequency omega_e,s. On the normal
+   branch (omega_e,s > 0) w leads zeta by 90 deg at |omega_e|; on the overtaking branch
+   (omega_e,s < 0, following seas where the craft outruns the waves) the time sense is reversed
+   and w *lags* zeta by 90 deg. u (along the direction of wave travel) is in phase with zeta on
+   both branches, so u lags w by 90 deg on the normal branch and leads it on the overtaking one.
+   Where roots of both branches share an omega_e the real sea's w-zeta cross-spectrum is
+   j sum_i s_i r_i c_i (s_i = +-1, r_i = omega_i e^{-k_i s0}, c_i = S(omega_i)/|J_i|); the filter
+   takes its phase (the energy-weighted complex ratio, +-90 deg) and the incoherent magnitude
+   sum_i r_i^2 c_i. The shaped-noise sea is then fully coherent (coherence 1) between zeta, u and
+   w, where the real sea has less (only at the lowest encounter frequencies of following seas).
+3. Elevation filter G_h = C_h (sI - A)^-1 B: modal form, one 2x2 block per complex pole pair,
+   B = [0, 1] per block. Poles (log natural frequency, logistic damping: always stable) are fitted
+   with ``scipy.optimize.least_squares`` to the dB error of |G_h|^2 against S_e, weighted toward
+   the energetic band, by variable projection (for fixed poles C_h is the linear least-squares fit
+   to the minimum-phase square root of S_e from the real cepstrum), then polished jointly in C_h.
+   The paper used an "extremum-seeking" program for the same purpose. Initial poles are
+   log-spaced over the band (deterministic).
+4. Velocity filters share A and B (one noise input drives all outputs, which is what makes the
+   phase relations exact in the realised series): C_w, C_u are weighted complex linear least
+   squares fits to T_w = (+-j) R_w G_h and T_u = R_u G_h with R = sqrt(|W_e|^2 / S_e): what is
+   fitted is the relation to the *fitted* elevation filter, in magnitude and phase. A few extra
+   modal blocks (zero in C_h) give the velocity rows the freedom a quadrature relation needs
+   (a 90 deg phase shift of a flat magnitude over a decade is a phase-splitting network).
+   Each C row is finally scaled so that its stationary variance equals the target m0.
+5. Noise: continuous white noise of intensity q = pi (E[n(t) n(t')] = q delta(t - t')), so that
+   the output variance (q / pi) int_0^inf |G|^2 d omega equals int_0^inf S d omega = m0 with
+   |G|^2 = one-sided S per rad/s (the paper's "1.0 ft^2/rad/sec" white level, eq 15). Exact
+   discretisation for the step dt (Van Loan): Phi = expm(A dt),
+   Q_d = int_0^dt e^{As} B q B^T e^{A^T s} ds; the initial state is drawn from the stationary
+   covariance P (continuous Lyapunov equation), so the series is stationary from the first sample.
+6. Eq 16: the sea at body offset (dx, dy) from the CG [m, x forward, y starboard] is the CG's sea at
+   t + (dx cos psi - dy sin psi) / (C + U cos psi) (from eq 8; exact per component with the
+   component celerity, here with the single celerity C = g / omega_p of the peak wave frequency).
+   The generated series is the sea at a *lead point*; the CG sees it ``delay0`` later with
+   delay0 = extent / |C + U cos psi|, so every point within ``extent`` of the CG has a delay >= 0.
+
+Validity: constant speed and heading (the filters are fitted to one encounter spectrum); use the
+spectral sea for manoeuvres. ``check_motion`` enforces this. Surf-riding (C + U cos psi near 0)
+makes eq 16 singular and is refused.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+from scipy import linalg, optimize
+
+from ..constants import G
+from ..validation import check_finite, check_range
+from .core_view import MODE_TABLE, SeaView
+from .encounter import encounter_frequency, encounter_spectrum
+from .spectra import WaveSpectrum
+
+NOISE_INTENSITY = math.pi
+"""White-noise intensity q [unit^2 s] making |G|^2 the one-sided output spectrum per rad/s."""
+MIN_RELATIVE_CELERITY = 0.1
+"""Refuse headings with |C + U cos psi| below this fraction of the wave celerity C (surf-riding)."""
+_FLOOR_DB = -40.0  # spectrum floor relative to the peak in the dB fit [dB]
+_N_FIT_BINS = 240  # log-spaced encounter-frequency bins of the fit grid
+_N_EXTRA_PAIRS = 3  # extra modal blocks used only by the velocity rows
+
+
+# --------------------------------------------------------------------------------------------
+# Targets
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, slots=True)
+class _WeightedSpectrum:
+    """A spectrum-like object, density = base.density * weight (for :func:`encounter_spectrum`)."""
+
+    base: WaveSpectrum
+    depth: float
+    power: int  # weight = omega^power exp(-power k depth) (velocity: 2, cross: 1)
+    branch: int  # 0: all, +1: normal branch only, -1: overtaking branch only
+    speed: float
+    heading: float
+    wavenumber: bool = False  # multiply by k (for the velocity-spectrum centroid)
+
+    def omega_grid(self) -> np.ndarray:
+        return self.base.omega_grid()
+
+    def density(self, omega: np.ndarray) -> np.ndarray:
+        w = np.asarray(omega, dtype=float)
+        k = w**2 / G
+        out = self.base.density(w) * w**self.power * np.exp(-self.power * k * self.depth)
+        if self.wavenumber:
+            out = out * k
+        if self.branch != 0:
+            signed = encounter_frequency(w, self.speed, self.heading)
+            out = np.where(np.sign(signed) == self.branch, out, 0.0)
+        return out
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class EncounterTargets:
+    """Bin-averaged encounter-domain targets on log-spaced bins (eqs 13-14).
+
+    Attributes:
+        edges: (K+1,) bin edges [rad/s].
+        omega_e: (K,) geometric bin centres [rad/s].
+        elevation: (K,) S_e [m^2 s/rad].
+        velocity: (K,) |W_e|^2 = |U_e|^2 at the depth [m^2/s^2 s/rad].
+        w_sign: (K,) sign of the w-vs-zeta quadrature: +1 (w leads, normal branch), -1 (lags).
+        coherence: (K,) squared coherence of w and zeta in the real sea [-].
+    """
+
+    edges: np.ndarray
+    omega_e: np.ndarray
+    elevation: np.ndarray
+    velocity: np.ndarray
+    w_sign: np.ndarray
+    coherence: np.ndarray
+
+
+def encounter_targets(
+    spectrum: WaveSpectrum, edges: np.ndarray, *, speed: float, heading: float, depth: float
+) -> EncounterTargets:
+    """Elevation and velocity encounter spectra and the w-zeta phase sign on bins ``edges`` [rad/s].
+
+    Args:
+        spectrum: Earth-frame wave spectrum.
+        edges: Increasing bin edges [rad/s] (>= 0).
+        speed: Craft speed U [m/s].
+        heading: Wave heading psi [rad] (0 head sea, pi following sea).
+        depth: Depth s0 of the velocity outputs below the mean surface [m].
+    """
+    edges = np.asarray(edges, dtype=float)
+
+    def enc(power: int, branch: int) -> np.ndarray:
+        spec = _WeightedSpectrum(spectrum, depth, power, branch, speed, heading)
+        return encounter_spectrum(spec, edges, speed, heading)  # type: ignore[arg-type]
+
+    s_e = encounter_spectrum(spectrum, edges, speed, heading)
+    w_e = enc(2, 0)
+    cross = enc(1, 1) - enc(1, -1)  # sum_i s_i r_i c_i (bin averages)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        coh = np.where(s_e * w_e > 0.0, cross**2 / (s_e * w_e), 1.0)
+    sign = np.where(cross < 0.0, -1.0, 1.0)
+    centres = np.sqrt(np.maximum(edges[:-1], 1e-12 * edges[-1]) * edges[1:])
+    return EncounterTargets(edges=edges, omega_e=centres, elevation=s_e, velocity=w_e, w_sign=sign,
+                            coherence=np.clip(coh, 0.0, 1.0))
+
+
+# --------------------------------------------------------------------------------------------
+# Modal state-space filters
+# --------------------------------------------------------------------------------------------
+
+
+def modal_matrices(omega_n: np.ndarray, zeta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Block-diagonal modal A (2p, 2p) and B (2p,) for pole pairs omega_n [rad/s], damping zeta [-].
+
+    Block i is [[sigma, omega_d], [-omega_d, sigma]] with sigma = -zeta omega_n,
+    omega_d = omega_n sqrt(1 - zeta^2), and B_i = [0, 1].
+    """
+    p = len(omega_n)
+    A = np.zeros((2 * p, 2 * p))
+    B = np.zeros(2 * p)
+    for i, (wn, z) in enumerate(zip(omega_n, zeta, strict=True)):
+        sig, wd = -z * wn, wn * math.sqrt(1.0 - z * z)
+        A[2 * i : 2 * i + 2, 2 * i : 2 * i + 2] = [[sig, wd], [-wd, sig]]
+        B[2 * i + 1] = 1.0
+    return A, B
+
+
+def _basis(omega_n: np.ndarray, zeta: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """(K, 2p) complex responses (j omega I - A)^-1 B of the modal blocks (closed form)."""
+    s = 1j * omega[:, None]
+    sig = -zeta * omega_n
+    wd = omega_n * np.sqrt(1.0 - zeta**2)
+    den = (s - sig) ** 2 + wd**2
+    out = np.empty((omega.size, 2 * omega_n.size), dtype=complex)
+    out[:, 0::2] = wd / den
+    out[:, 1::2] = (s - sig) / den
+    return out
+
+
+def stationary_covariance(A: np.ndarray, B: np.ndarray, q: float = NOISE_INTENSITY) -> np.ndarray:
+    """Stationary state covariance P: A P + P A^T + q B B^T = 0."""
+    P = linalg.solve_continuous_lyapunov(A, -q * np.outer(B, B))
+    return 0.5 * (P + P.T)
+
+
+def discretise(A: np.ndarray, B: np.ndarray, dt: float, q: float = NOISE_INTENSITY) -> tuple[np.ndarray, np.ndarray]:
+    """Exact discretisation (Van Loan): Phi = expm(A dt), Q_d = int_0^dt e^{As} q B B^T e^{A^T s} ds."""
+    d = A.shape[0]
+    M = np.zeros((2 * d, 2 * d))
+    M[:d, :d] = -A
+    M[:d, d:] = q * np.outer(B, B)
+    M[d:, d:] = A.T
+    F = linalg.expm(M * dt)
+    Phi = F[d:, d:].T
+    Qd = Phi @ F[:d, d:]
+    return Phi, 0.5 * (Qd + Qd.T)
+
+
+def noise_factor(Q: np.ndarray) -> np.ndarray:
+    """A factor L with L L^T = Q (Cholesky; eigen-decomposition if Q is only semi-definite)."""
+    try:
+        return np.linalg.cholesky(Q)
+    except np.linalg.LinAlgError:
+        lam, V = np.linalg.eigh(0.5 * (Q + Q.T))
+        return V * np.sqrt(np.clip(lam, 0.0, None))
+
+
+@njit(cache=True, nogil=True)
+def _run_filter(Phi, L, C, x0, z):
+    """Propagate x_{k+1} = Phi x_k + L z_k; return outputs Y (T, m) = C x_k and the next state.
+
+    Args:
+        Phi: (d, d) transition matrix. L: (d, d) noise factor. C: (m, d) output rows.
+        x0: (d,) state of sample 0. z: (T, d) standard normal draws (row k drives step k -> k+1).
+    """
+    T = z.shape[0]
+    d = x0.shape[0]
+    m = C.shape[0]
+    Y = np.empty((T, m))
+    x = x0.copy()
+    xn = np.empty(d)
+    for k in range(T):
+        for r in range(m):
+            acc = 0.0
+            for j in range(d):
+                acc += C[r, j] * x[j]
+            Y[k, r] = acc
+        for a in range(d):
+            acc = 0.0
+            for j in range(d):
+                acc += Phi[a, j] * x[j] + L[a, j] * z[k, j]
+            xn[a] = acc
+        for a in range(d):
+            x[a] = xn[a]
+    return Y, x
+
+
+# --------------------------------------------------------------------------------------------
+# Fit
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class ShapedNoiseFit:
+    """Fitted shaping filters y = C (sI - A)^-1 B n, n white of intensity ``q``.
+
+    Attributes:
+        A: (d, d) modal state matrix [1/s] (2x2 blocks, stable).
+        B: (d,) input vector [-].
+        C: (3, d) output rows [elevation m, u m/s, w m/s] per unit state.
+        q: Noise intensity [unit^2 s] (pi).
+        omega_n: (d/2,) natural frequencies of the pole pairs [rad/s].
+        zeta: (d/2,) damping ratios [-].
+        n_elevation_pairs: Pole pairs fitted to the elevation (the rest serve the velocity rows).
+        band: (lo, hi) fit band holding 99 % of the encounter elevation energy [rad/s].
+        band90: (lo, hi) band holding 90 % of it [rad/s].
+        velocity_band90: (lo, hi) band holding 90 % of the encounter velocity energy [rad/s].
+        omega_e: (K,) fit grid [rad/s].
+        targets: (3, K) target spectra [elevation m^2 s/rad, u and w m^2/s^2 s/rad].
+        w_sign: (K,) +1 where w leads zeta by 90 deg, -1 where it lags.
+        coherence: (K,) the real sea's squared w-zeta coherence (the filters have 1).
+        error_db: (3, K) fitted |G|^2 over target [dB] on the grid.
+        max_error_db: (3,) max |error| over ``band90`` (elevation, u; w over ``velocity_band90``) [dB].
+        phase_error_deg: (2,) max phase error of w vs zeta and u vs w over ``band90`` [deg].
+        m0: (3,) target variances [m^2, m^2/s^2, m^2/s^2].
+        k_c: Velocity-spectrum energy-centroid wavenumber for depth corrections [rad/m].
+        depth: Depth s0 of the velocity rows [m].
+        spectrum: The earth-frame spectrum fitted.
+        speed: Craft speed of the fit [m/s].
+        heading: Wave heading of the fit [rad].
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    q: float
+    omega_n: np.ndarray
+    zeta: np.ndarray
+    n_elevation_pairs: int
+    band: tuple[float, float]
+    band90: tuple[float, float]
+    velocity_band90: tuple[float, float]
+    omega_e: np.ndarray
+    targets: np.ndarray
+    w_sign: np.ndarray
+    coherence: np.ndarray
+    error_db: np.ndarray
+    max_error_db: np.ndarray
+    phase_error_deg: np.ndarray
+    m0: np.ndarray
+    k_c: float
+    depth: float
+    spectrum: WaveSpectrum
+    speed: float
+    heading: float
+
+    def response(self, omega: np.ndarray) -> np.ndarray:
+        """(3, K) complex frequency responses C (j omega I - A)^-1 B at ``omega`` [rad/s]."""
+        return (_basis(self.omega_n, self.zeta, np.asarray(omega, dtype=float)) @ self.C.T).T
+
+    def stationary_variance(self) -> np.ndarray:
+        """(3,) stationary output variances C P C^T from the Lyapunov equation."""
+        P = stationary_covariance(self.A, self.B, self.q)
+        return np.einsum("ij,jk,ik->i", self.C, P, self.C)
+
+
+def _minimum_phase(omega: np.ndarray, power: np.ndarray, floor: float) -> np.ndarray:
+    """Minimum-phase complex amplitude with |T|^2 = power at ``omega`` [rad/s] (real cepstrum)."""
+    n = 1 << 15
+    top = 4.0 * omega[-1]
+    grid = np.linspace(0.0, top, n + 1)
+    logmag = 0.5 * np.log(np.interp(grid, omega, power, left=power[0], right=floor) + floor)
+    ceps = np.fft.irfft(logmag)  # real, even, length 2n
+    fold = np.zeros_like(ceps)
+    fold[0] = ceps[0]
+    fold[1:n] = 2.0 * ceps[1:n]
+    fold[n] = ceps[n]
+    spec = np.exp(np.fft.rfft(fold))
+    return np.interp(omega, grid, spec.real) + 1j * np.interp(omega, grid, spec.imag)
+
+
+def _unpack(theta: np.ndarray, p: int) -> tuple[np.ndarray, np.ndarray]:
+    omega_n = np.exp(theta[:p])
+    zeta = 0.02 + 0.96 / (1.0 + np.exp(-theta[p : 2 * p]))  # (0.02, 0.98): stable complex pairs
+    return omega_n, zeta
+
+
+def _logit_zeta(z: float) -> float:
+    x = (z - 0.02) / 0.96
+    return math.log(x / (1.0 - x))
+
+
+def _db(x: np.ndarray, floor: float) -> np.ndarray:
+    return 10.0 * np.log10(x + floor)
+
+
+def _linear_fit(V: np.ndarray, target: np.ndarray, weight: np.ndarray) -> np.ndarray:
+    """Real c minimising sum weight |V c - target|^2 (complex rows stacked as real and imaginary)."""
+    Vw = V * weight[:, None]
+    tw = target * weight
+    M = np.vstack((Vw.real, Vw.imag))
+    rhs = np.concatenate((tw.real, tw.imag))
+    scale = np.linalg.norm(M, axis=0)
+    scale[scale == 0.0] = 1.0
+    c, *_ = np.linalg.lstsq(M / scale, rhs, rcond=None)
+    return c / scale
+
+
+def _fit_elevation(omega: np.ndarray, S: np.ndarray, weight: np.ndarray, band: tuple[float, float],
+                   p: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Fit |G_h(j omega)|^2 to S in dB: variable projection on the poles, then a joint polish."""
+    floor = S.max() * 10.0 ** (_FLOOR_DB / 10.0)
+    target_db = _db(S, floor)
+    T = _minimum_phase(omega, S, floor)
+    sw = np.sqrt(weight)
+    rel = sw / np.maximum(np.abs(T), 1e-300)  # relative complex error, energy-weighted
+
+    def c_for(omega_n: np.ndarray, zeta: np.ndarray) -> np.ndarray:
+        return _linear_fit(_basis(omega_n, zeta, omega), T, rel)
+
+    def resid_poles(theta: np.ndarray) -> np.ndarray:
+        wn, z = _unpack(theta, p)
+        c = c_for(wn, z)
+        g = _basis(wn, z, omega) @ c
+        return sw * (_db(np.abs(g) ** 2, floor) - target_db)
+
+    lo, hi = band
+    theta0 = np.concatenate((np.log(np.geomspace(lo, hi, p + 2)[1:-1]), np.full(p, _logit_zeta(0.4))))
+    lb = np.concatenate((np.full(p, math.log(lo / 4.0)), np.full(p, -8.0)))
+    ub = np.concatenate((np.full(p, math.log(hi * 2.0)), np.full(p, 8.0)))
+    res = optimize.least_squares(resid_poles, theta0, bounds=(lb, ub), method="trf", max_nfev=400)
+    wn, z = _unpack(res.x, p)
+    c0 = c_for(wn, z)
+
+    def resid_all(x: np.ndarray) -> np.ndarray:
+        wn_, z_ = _unpack(x[: 2 * p], p)
+        g = _basis(wn_, z_, omega) @ x[2 * p :]
+        return sw * (_db(np.abs(g) ** 2, floor) - target_db)
+
+    lb2 = np.concatenate((lb, np.full(2 * p, -np.inf)))
+    ub2 = np.concatenate((ub, np.full(2 * p, np.inf)))
+    res2 = optimize.least_squares(resid_all, np.concatenate((res.x, c0)), bounds=(lb2, ub2), method="trf",
+                                  max_nfev=400)
+    if res2.cost < res.cost:
+        wn, z = _unpack(res2.x[: 2 * p], p)
+        return wn, z, res2.x[2 * p :]
+    return wn, z, c0
+
+
+def _fit_joint(om: np.ndarray, S: np.ndarray, Wv: np.ndarray, sign: np.ndarray, weight_h: np.ndarray,
+               weight_v: np.ndarray, omega_n: np.ndarray, zeta: np.ndarray, C: np.ndarray,
+               pole_range: tuple[float, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Joint polish of all poles and the three rows.
+
+    Residuals: dB error of |G_h|^2 against S_e, and the complex relative errors of T_u against
+    R G_h and of T_w against (+-j) R G_h (scaled so that 1 dB is about 1). The phase of G_h is
+    free: only the *relations* are prescribed, which a shared-pole realisation can meet far better
+    than a fit of the velocity rows to a fixed (e.g. minimum-phase) G_h.
+    """
+    m = omega_n.size
+    d = 2 * m
+    floor_h = S.max() * 10.0 ** (_FLOOR_DB / 10.0)
+    target_db = _db(S, floor_h)
+    ratio = np.sqrt(Wv / np.maximum(S, floor_h * 1e-6))
+    sh = np.sqrt(weight_h)
+    sv = np.sqrt(weight_v) * (20.0 / math.log(10.0))  # relative error 0.115 (1 dB) -> 1
+
+    def unpack(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        wn, z = _unpack(x[: 2 * m], m)
+        return wn, z, x[2 * m :].reshape(3, d)
+
+    def resid(x: np.ndarray) -> np.ndarray:
+        wn, z, c = unpack(x)
+        r = _basis(wn, z, om) @ c.T  # (K, 3)
+        gh = r[:, 0]
+        ref = ratio * gh
+        den = np.maximum(ratio * np.abs(gh), 1e-300) + np.sqrt(floor_h) * ratio * 1e-2
+        eu = sv * (r[:, 1] - ref) / den
+        ew = sv * (r[:, 2] - 1j * sign * ref) / den
+        eh = sh * (_db(np.abs(gh) ** 2, floor_h) - target_db)
+        return np.concatenate((eh, eu.real, eu.imag, ew.real, ew.imag))
+
+    theta = np.concatenate((np.log(omega_n), [_logit_zeta(min(max(z, 0.021), 0.979)) for z in zeta]))
+    x0 = np.concatenate((theta, C.ravel()))
+    lb = np.concatenate((np.full(m, math.log(pole_range[0])), np.full(m, -8.0), np.full(3 * d, -np.inf)))
+    ub = np.concatenate((np.full(m, math.log(pole_range[1])), np.full(m, 8.0), np.full(3 * d, np.inf)))
+    x0 = np.clip(x0, lb + 1e-9, ub - 1e-9)
+    res = optimize.least_squares(resid, x0, bounds=(lb, ub), method="trf", x_scale="jac", max_nfev=300)
+    if res.cost <= 0.5 * float(np.sum(resid(x0) ** 2)):
+        return unpack(res.x)
+    return omega_n, zeta, C
+
+
+def _band_from_edges(edges: np.ndarray, density: np.ndarray, fraction: float) -> tuple[float, float]:
+    """Band [rad/s] holding ``fraction`` of the energy of bin averages ``density``, equal tails."""
+    cum = np.concatenate(([0.0], np.cumsum(density * np.diff(edges))))
+    tail = 0.5 * (1.0 - fraction) * cum[-1]
+    return float(np.interp(tail, cum, edges)), float(np.interp(cum[-1] - tail, cum, edges))
+
+
+def _band_mask(omega: np.ndarray, band: tuple[float, float]) -> np.ndarray:
+    return (omega >= band[0]) & (omega <= band[1])
+
+
+def fit_shaped_noise(
+    spectrum: WaveSpectrum, *, speed: float, heading: float, depth: float = 1.9, n_pole_pairs: int = 4
+) -> ShapedNoiseFit:
+    """Fit the elevation and velocity shaping filters to the encounter spectra (eqs 13-15).
+
+    Args:
+        spectrum: Earth-frame wave spectrum (hs > 0).
+        speed: Craft speed U [m/s].
+        heading: Wave heading psi [rad] (0 head sea, pi following sea).
+        depth: Depth s0 of the velocity outputs [m].
+        n_pole_pairs: Complex pole pairs of the elevation filter.
+
+    Returns:
+        The fitted filters, scaled so that each output's stationary variance equals its target m0.
+    """
+    if spectrum.hs <= 0.0:
+        raise ValueError("fit_shaped_noise needs hs > 0 (a calm sea needs no filter)")
+    # A wide grid first, to locate the band; then the fit grid on the 99 % band, extended.
+    lo_w, hi_w = spectrum.omega_range(0.99999)
+    dense = np.linspace(lo_w, hi_w, 4001)
+    we = np.abs(encounter_frequency(dense, speed, heading))
+    top = float(we.max()) * 1.2
+    wide = np.concatenate(([0.0], np.geomspace(top * 1e-4, top, 800)))
+    t_wide = encounter_targets(spectrum, wide, speed=speed, heading=heading, depth=depth)
+    band = _band_from_edges(wide, t_wide.elevation, 0.99)
+    band90 = _band_from_edges(wide, t_wide.elevation, 0.90)
+    vband90 = _band_from_edges(wide, t_wide.velocity, 0.90)
+    vband = _band_from_edges(wide, t_wide.velocity, 0.99)
+    g_lo = min(band[0], vband[0]) / 2.0
+    g_hi = max(band[1], vband[1]) * 2.0
+    edges = np.geomspace(g_lo, g_hi, _N_FIT_BINS + 1)
+    tg = encounter_targets(spectrum, edges, speed=speed, heading=heading, depth=depth)
+    om = tg.omega_e
+    S = tg.elevation
+    # Weight: energy per log bin (omega S), square-rooted, with a floor inside the band.
+    e_log = om * S / np.max(om * S)
+    weight = np.sqrt(e_log) + np.where(_band_mask(om, band), 0.05, 0.005)
+    wn_h, z_h, c_h = _fit_elevation(om, S, weight, band, n_pole_pairs)
+
+    # Velocity rows: extra blocks log-spaced over the velocity band, then linear LS.
+    wn_x = np.geomspace(vband[0], vband[1], _N_EXTRA_PAIRS)
+    z_x = np.full(_N_EXTRA_PAIRS, 0.7)
+    omega_n = np.concatenate((wn_h, wn_x))
+    zeta = np.concatenate((z_h, z_x))
+    A, B = modal_matrices(omega_n, zeta)
+    V = _basis(omega_n, zeta, om)
+    c_full_h = np.concatenate((c_h, np.zeros(2 * _N_EXTRA_PAIRS)))
+    g_h = V @ c_full_h
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.where(S > 0.0, np.sqrt(tg.velocity / np.where(S > 0.0, S, 1.0)), 0.0)
+    t_u = ratio * g_h
+    t_w = 1j * tg.w_sign * t_u
+    Wv = tg.velocity
+    ev = om * Wv / np.max(om * Wv)
+    wv = np.sqrt(ev) + np.where(_band_mask(om, vband), 0.05, 0.005)
+    rel = wv / np.maximum(np.abs(t_u), 1e-12 * np.abs(t_u).max())
+    c_u = _linear_fit(V, t_u, rel)
+    c_w = _linear_fit(V, t_w, rel)
+    C = np.vstack((c_full_h, c_u, c_w))
+    omega_n, zeta, C = _fit_joint(om, S, Wv, tg.w_sign, weight, wv, omega_n, zeta, C,
+                                  (min(band[0], vband[0]) / 4.0, max(band[1], vband[1]) * 2.0))
+    A, B = modal_matrices(omega_n, zeta)
+    V = _basis(omega_n, zeta, om)
+
+    # Scale each row to its target variance (m0 conservation).
+    m0_h = float(np.sum(t_wide.elevation * np.diff(wide)))
+    m0_v = float(np.sum(t_wide.velocity * np.diff(wide)))
+    m0 = np.array([m0_h, m0_v, m0_v])
+    P = stationary_covariance(A, B)
+    var = np.einsum("ij,jk,ik->i", C, P, C)
+    C = C * np.sqrt(m0 / var)[:, None]
+
+    resp = (V @ C.T).T
+    targets = np.vstack((S, Wv, Wv))
+    floors = targets.max(axis=1, keepdims=True) * 10.0 ** (_FLOOR_DB / 10.0)
+    with np.errstate(divide="ignore"):
+        err = 10.0 * np.log10((np.abs(resp) ** 2 + 1e-300) / np.maximum(targets, floors * 1e-6))
+    in90 = _band_mask(om, band90)
+    inv90 = _band_mask(om, vband90)
+    max_err = np.array([np.max(np.abs(err[0, in90])), np.max(np.abs(err[1, inv90])),
+                        np.max(np.abs(err[2, inv90]))])
+    ph_w = np.angle(resp[2] / resp[0])
+    ph_uw = np.angle(resp[1] / resp[2])
+    ph_err = np.array([
+        np.max(np.abs(np.angle(np.exp(1j * (ph_w[in90] - tg.w_sign[in90] * math.pi / 2))))),
+        np.max(np.abs(np.angle(np.exp(1j * (ph_uw[in90] + tg.w_sign[in90] * math.pi / 2))))),
+    ]) * 180.0 / math.pi
+    # Velocity-spectrum energy centroid wavenumber (depth correction of the core view).
+    kspec = _WeightedSpectrum(spectrum, depth, 2, 0, speed, heading, wavenumber=True)
+    k_num = float(np.sum(encounter_spectrum(kspec, wide, speed, heading) * np.diff(wide)))  # type: ignore[arg-type]
+    k_c = k_num / m0_v
+
+    def ro(a: np.ndarray) -> np.ndarray:
+        a = np.array(a, dtype=float if not np.iscomplexobj(a) else complex)
+        a.setflags(write=False)
+        return a
+
+    return ShapedNoiseFit(
+        A=ro(A), B=ro(B), C=ro(C), q=NOISE_INTENSITY, omega_n=ro(omega_n), zeta=ro(zeta),
+        n_elevation_pairs=n_pole_pairs, band=band, band90=band90, velocity_band90=vband90,
+        omega_e=ro(om), targets=ro(targets), w_sign=ro(tg.w_sign), coherence=ro(tg.coherence),
+        error_db=ro(err), max_error_db=ro(max_err), phase_error_deg=ro(ph_err), m0=ro(m0),
+        k_c=k_c, depth=depth, spectrum=spectrum, speed=speed, heading=heading,
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# The sea
+# --------------------------------------------------------------------------------------------
+
+_BLOCK = 1 << 15  # time steps of pre-drawn noise per block
+
+
+def _wrap(angle: float) -> float:
+    """Angle wrapped to [-pi, pi) [rad]."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def _check_int(name: str, value: int, lo: int, hi: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= value <= hi:
+        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {value!r}")
+    return int(value)
+
+
+class ShapedNoiseSea:
+    """The paper's random sea: white noise shaped by fitted encounter-spectrum filters (eqs 11-16).
+
+    Valid only at constant speed and heading (the filters are fitted to one encounter spectrum;
+    :meth:`check_motion` enforces it). Every craft of the batch has its own independent noise
+    stream, seeded from ``rng`` at construction; the same seed gives identical series.
+
+    Clocks: the generated series is the sea at a *lead point*. Sample j is at simulation time
+    ``(j - n_hist) dt`` with ``n_hist = ceil(2 delay0 / dt) + 1`` history samples before t = 0,
+    so that every body point within ``extent`` of the CG reads valid samples from t = 0 on. A
+    point at body offset (dx, dy) [m] reads it at ``t - delays(dx, dy)`` (eq 16); the CG at
+    ``t - delay0``.
+
+    Attributes:
+        kind: ``"shaped_noise"``.
+        spectrum: Earth-frame spectrum.
+        speed: Craft speed U [m/s].
+        heading: Wave heading psi [rad] (0 head sea, pi following sea), wrapped to [-pi, pi).
+        course: Craft course [rad] (earth frame, 0 = north = +x) used for the wave direction.
+        dt: Sample spacing of the series and the core table [s].
+        depth: Depth s0 of the velocity series [m].
+        n: Number of craft (independent streams).
+        extent: Radius around the CG within which eq 16 delays are >= 0 [m].
+        fit: The fitted filters (None for a calm sea).
+        celerity: Wave celerity C = g / omega_p at the peak wave frequency [m/s] (eq 16).
+        encounter_celerity: C + U cos psi [m/s] (eq 16 denominator).
+        delay0: Delay of the CG behind the lead point [s].
+        cdx, cdy: Eq 16 delay per body-frame offset forward and to starboard [s/m].
+        chi: Earth direction of wave travel, course + pi - psi [rad].
+        n_hist: Samples of history before t = 0.
+    """
+
+    kind = "shaped_noise"
+
+    def __init__(
+        self,
+        spectrum: WaveSpectrum,
+        *,
+        speed: float,
+        heading: float,
+        rng: np.random.Generator,
+        dt: float,
+        depth: float = 1.9,
+        n: int = 1,
+        extent: float = 25.0,
+        n_pole_pairs: int = 4,
+        course: float = 0.0,
+        fit: ShapedNoiseFit | None = None,
+    ) -> None:
+        """Fit the filters (or reuse ``fit``) and seed the per-craft noise streams.
+
+        Args:
+            spectrum: Earth-frame wave spectrum.
+            speed: Craft speed U [m/s], in [0, 60].
+            heading: Wave heading psi [rad] relative to the course, 0 = head sea, pi = following.
+            rng: Source of all randomness (``n`` child seeds are drawn from it here).
+            dt: Sample spacing [s], in (0, 1] and below pi / (upper edge of the 99 % band).
+            depth: Depth s0 of the velocity outputs [m], in [0, 50].
+            n: Number of craft, in [1, 100000].
+            extent: Radius [m] around the CG within which all delays are >= 0, in [0, 1000].
+            n_pole_pairs: Elevation-filter pole pairs, in [2, 8].
+            course: Craft course [rad] (earth direction of the wave travel is course + pi - psi).
+            fit: A precomputed fit for the same spectrum, speed, heading and depth (skips fitting).
+
+        Raises:
+            TypeError: If ``spectrum`` or ``rng`` has the wrong type.
+            ValueError: For any value out of range, naming the parameter; for surf-riding
+                (|C + U cos psi| < 0.1 C, eq 16 singular).
+        """
+        if not isinstance(spectrum, WaveSpectrum):
+            raise TypeError(f"spectrum must be a WaveSpectrum, got {type(spectrum).__name__}")
+        if not isinstance(rng, np.random.Generator):
+            raise TypeError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
+        self.spectrum = spectrum
+        self.speed = check_range("speed", speed, 0.0, 60.0, unit="m/s")
+        self.heading = _wrap(check_finite("heading", heading))
+        self.course = _wrap(check_finite("course", course))
+        self.dt = check_range("dt", dt, 0.0, 1.0, lo_open=True, unit="s")
+        self.depth = check_range("depth", depth, 0.0, 50.0, unit="m")
+        self.n = _check_int("n", n, 1, 100_000)
+        self.extent = check_range("extent", extent, 0.0, 1000.0, unit="m")
+        n_pole_pairs = _check_int("n_pole_pairs", n_pole_pairs, 2, 8)
+        calm = spectrum.hs == 0.0
+
+        # Eq 16 geometry.
+        self.celerity = G / spectrum.omega_peak
+        self.encounter_celerity = self.celerity + self.speed * math.cos(self.heading)
+        if not calm and abs(self.encounter_celerity) < MIN_RELATIVE_CELERITY * self.celerity:
+            raise ValueError(
+                f"speed = {self.speed:g} m/s and heading = {self.heading:g} rad give C + U cos(heading) = "
+                f"{self.encounter_celerity:.3g} m/s (C = {self.celerity:.3g} m/s): surf-riding, eq 16 is singular; "
+                f"the shaped_noise sea needs |C + U cos(heading)| >= {MIN_RELATIVE_CELERITY:g} C; "
+                "use the spectral sea"
+            )
+        if calm:
+            self.delay0, self.cdx, self.cdy = 0.0, 0.0, 0.0
+        else:
+            ce = self.encounter_celerity
+            self.cdx = -math.cos(self.heading) / ce
+            self.cdy = math.sin(self.heading) / ce
+            self.delay0 = self.extent / abs(ce)
+        self.chi = _wrap(self.course + math.pi - self.heading)
+        self.n_hist = int(math.ceil(2.0 * self.delay0 / self.dt)) + 1
+
+        # Filters.
+        if calm:
+            self.fit = None
+        elif fit is not None:
+            if not isinstance(fit, ShapedNoiseFit) or (fit.spectrum, fit.speed, fit.depth) != (
+                spectrum, self.speed, self.depth) or abs(_wrap(fit.heading - self.heading)) > 1e-12:
+                raise ValueError("fit must be a ShapedNoiseFit for the same spectrum, speed, heading and depth")
+            self.fit = fit
+        else:
+            self.fit = fit_shaped_noise(spectrum, speed=self.speed, heading=self.heading, depth=self.depth,
+                                        n_pole_pairs=n_pole_pairs)
+        if self.fit is not None:
+            dt_max = math.pi / self.fit.band[1]
+            if self.dt > dt_max:
+                raise ValueError(
+                    f"dt must be in (0, {dt_max:.4g}] s for this sea (Nyquist frequency above the 99 % encounter "
+                    f"band, {self.fit.band[1]:.3g} rad/s), got {dt!r}"
+                )
+            self._Phi, Qd = discretise(self.fit.A, self.fit.B, self.dt, self.fit.q)
+            self._Lq = np.ascontiguousarray(noise_factor(Qd))
+            self._Lp = noise_factor(stationary_covariance(self.fit.A, self.fit.B, self.fit.q))
+            self._C = np.ascontiguousarray(self.fit.C)
+            self._d = self.fit.A.shape[0]
+        self._seeds = rng.integers(0, np.iinfo(np.int64).max, size=self.n, dtype=np.int64)
+        self._stream = None  # streaming state, created by the first core_view_until call
+
+    # ---- series --------------------------------------------------------------------------
+
+    def _streams(self) -> list[np.random.Generator]:
+        return [np.random.default_rng(int(s)) for s in self._seeds]
+
+    def _start(self, gen: np.random.Generator) -> np.ndarray:
+        """Initial state drawn from the stationary covariance (first draw of a stream)."""
+        return self._Lp @ gen.standard_normal(self._d)
+
+    def _advance(self, gen: np.random.Generator, x: np.ndarray, steps: int) -> tuple[np.ndarray, np.ndarray]:
+        """``steps`` output samples (steps, 3) from state ``x``, and the state after them."""
+        out = np.empty((steps, 3))
+        done = 0
+        while done < steps:
+            m = min(_BLOCK, steps - done)
+            z = gen.standard_normal((m, self._d))
+            out[done : done + m], x = _run_filter(self._Phi, self._Lq, self._C, x, z)
+            done += m
+        return out, x
+
+    def generate(self, duration: float) -> dict[str, np.ndarray]:
+        """Series at the lead point for t in [0, duration] (the same samples the core table holds).
+
+        Args:
+            duration: Record length [s] (> 0).
+
+        Returns:
+            ``t`` (T,) [s]; ``elevation`` (n, T) [m]; ``u`` (n, T) [m/s], horizontal orbital velocity
+            along the direction of wave travel at ``depth``; ``w`` (n, T) [m/s], vertical (up) at
+            ``depth``. The CG sees these ``delay0`` later; a body point, ``delays(dx, dy)`` later.
+        """
+        duration = check_range("duration", duration, 0.0, 1e8, lo_open=True, unit="s")
+        T = int(math.floor(duration / self.dt + 1e-9)) + 1
+        t = np.arange(T) * self.dt
+        if self.fit is None:
+            z = np.zeros((self.n, T))
+            return {"t": t, "elevation": z, "u": z.copy(), "w": z.copy()}
+        out = np.empty((self.n, T, 3))
+        for i, gen in enumerate(self._streams()):
+            y, _ = self._advance(gen, self._start(gen), self.n_hist + T)
+            out[i] = y[self.n_hist :]
+        return {"t": t, "elevation": out[:, :, 0], "u": out[:, :, 1], "w": out[:, :, 2]}
+
+    def delays(self, dx_b: np.ndarray | float, dy_b: np.ndarray | float) -> np.ndarray:
+        """Eq 16 delay [s] behind the lead point of body offsets (dx_b forward, dy_b starboard) [m]."""
+        return self.delay0 + self.cdx * np.asarray(dx_b, dtype=float) + self.cdy * np.asarray(dy_b, dtype=float)
+
+    # ---- core interface ------------------------------------------------------------------
+
+    def core_view_until(self, t_end: float, t_start: float | None = None) -> SeaView:
+        """Mode-1 :class:`SeaView` whose table covers simulation times up to ``t_end`` [s].
+
+        Streaming: the table is extended by generating only the new samples, and samples no
+        body point within ``extent`` can still need are dropped, so memory stays bounded however
+        long the run. ``t_start`` [s] is the earliest simulation time the core will still query
+        (default: the previous call's ``t_end``, or 0 on the first call).
+        """
+        t_end = check_range("t_end", t_end, 0.0, math.inf)
+        dt = self.dt
+        if self._stream is None:
+            gens = self._streams()
+            if self.fit is None:
+                xs = None
+            else:
+                xs = [self._start(g) for g in gens]
+            self._stream = {"gens": gens, "x": xs, "j0": 0, "J": 0,
+                            "table": np.zeros((self.n, 0, 3)), "t_prev": 0.0}
+        st = self._stream
+        t_from = st["t_prev"] if t_start is None else check_range("t_start", t_start, 0.0, t_end)
+        # Global sample j sits at time (j - n_hist) dt; the view needs up to t_end (+1 for interpolation)
+        # and, from t_from on, back to the largest delay (2 delay0 over the extent).
+        j_end = int(math.ceil(t_end / dt - 1e-9)) + self.n_hist + 2
+        j_keep = max(0, int(math.floor((t_from - 2.0 * self.delay0) / dt)) + self.n_hist - 1)
+        if j_keep < st["j0"]:
+            raise ValueError(f"t_start = {t_from:g} s is earlier than the retained table allows")
+        new = j_end - st["J"]
+        parts = [st["table"][:, j_keep - st["j0"] :]]
+        if new > 0:
+            block = np.zeros((self.n, new, 3))
+            if self.fit is not None:
+                for i, gen in enumerate(st["gens"]):
+                    block[i], st["x"][i] = self._advance(gen, st["x"][i], new)
+            parts.append(block)
+            st["J"] = j_end
+        st["table"] = np.ascontiguousarray(np.concatenate(parts, axis=1))
+        st["j0"] = j_keep
+        st["t_prev"] = max(st["t_prev"], t_end)
+        n = self.n
+        one = np.ones(n)
+        k_c = 0.0 if self.fit is None else self.fit.k_c
+        empty = np.zeros((n, 0))
+        return SeaView(
+            MODE_TABLE, empty, empty, empty, empty, empty, st["table"],
+            one * (st["j0"] - self.n_hist) * dt, dt, one * self.delay0, one * self.cdx, one * self.cdy,
+            one * math.cos(self.chi), one * math.sin(self.chi), one * k_c, one * self.depth,
+        )
+
+    def check_motion(
+        self,
+        speed: float | np.ndarray,
+        course_change: float | np.ndarray = 0.0,
+        *,
+        speed_tol: float = 0.5,
+        heading_tol: float = math.radians(5.0),
+    ) -> None:
+        """Raise ``ValueError`` if the craft's speed or course has left the fitted condition.
+
+        Args:
+            speed: Current speed(s) [m/s].
+            course_change: Course change(s) since the fit [rad] (changes psi by the same angle).
+            speed_tol: Allowed |speed - U| [m/s].
+            heading_tol: Allowed |course change| [rad].
+        """
+        dv = np.abs(np.asarray(speed, dtype=float) - self.speed)
+        dpsi = np.abs((np.asarray(course_change, dtype=float) + math.pi) % (2.0 * math.pi) - math.pi)
+        if not (np.all(np.isfinite(dv)) and np.all(np.isfinite(dpsi))):
+            raise ValueError("speed and course_change must be finite")
+        if np.any(dv > speed_tol) or np.any(dpsi > heading_tol):
+            raise ValueError(
+                "shaped_noise sea is valid only at constant speed and heading; use the spectral sea for manoeuvres "
+                f"(speed change {float(np.max(dv)):.3g} m/s, tolerance {speed_tol:g}; course change "
+                f"{math.degrees(float(np.max(dpsi))):.3g} deg, tolerance {math.degrees(heading_tol):.3g})"
+            )
+
+
+__all__ = [
+    "EncounterTargets",
+    "MIN_RELATIVE_CELERITY",
+    "NOISE_INTENSITY",
+    "ShapedNoiseFit",
+    "ShapedNoiseSea",
+    "discretise",
+    "encounter_targets",
+    "fit_shaped_noise",
+    "modal_matrices",
+    "noise_factor",
+    "stationary_covariance",
+]
