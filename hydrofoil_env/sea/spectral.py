@@ -1,0 +1,436 @@
+"""Spectral sea: earth-frame superposition of random Airy components (physics.md 3.6).
+
+Frames and heading as in :mod:`hydrofoil_env.sea.regular`: earth NED, the craft starts at the origin
+on course 0 (+x, north); the wave heading psi is relative to the course (0 = head sea) and the waves
+travel toward the earth direction chi = pi - psi (the sign that reproduces eq 8's - l_Y sin psi).
+
+Realisation (drawn once, at construction, from the caller's ``np.random.Generator``):
+
+* Band: the interval holding ``energy`` (default 99.9 %) of m0, equal tails
+  (:meth:`WaveSpectrum.omega_range`), split into ``n_components`` bins of equal energy (default) or
+  equal width. Each component's frequency is drawn uniformly inside its bin, so the frequencies are
+  incommensurate and the record does not repeat within an episode.
+* Amplitude a_i = sqrt(2 S(omega_i) d omega_i) (d omega_i: bin width), phase uniform in [0, 2 pi),
+  deep-water wavenumber k_i = omega_i^2 / g.
+* Direction: long-crested by default (all toward chi). With ``spreading_s = s`` each component gets
+  its own direction from the cos-2s distribution D(theta) ~ cos^{2s}((theta - chi) / 2) on
+  (-pi, pi] (sampled exactly: (1 + sin((theta - chi) / 2)) / 2 ~ Beta(s + 1/2, s + 1/2)). S(omega)
+  is then the direction-integrated spectrum: spreading only redistributes the components over
+  directions, so m0 (and the point spectrum at a fixed point) is unchanged. Relation to physics.md
+  3.1/3.6: its cos^2(theta - theta0) spreading on |theta - theta0| <= pi/2 is the same idea (the
+  paper's C1 = (pi/2) C already lumps that directional integral into the long-crested spectrum, so
+  S(omega) is used unchanged); cos^2 has mean resultant length E[cos(theta - theta0)] = 8 / (3 pi)
+  = 0.849, which cos-2s matches at s/(s+1) = 0.849, i.e. s = 5.6 (s = 5.4 matches its second
+  circular moment E[cos 2(theta - theta0)] = 1/2). Use ``spreading_s`` near 5.5 for "physics.md
+  cos^2". One direction per component (single summation) gives the right point and directional
+  spectra; it is not a full double-summation field.
+
+Kernels. The field is exported unchanged to the craft core (mode 0 ``SeaView``, contract kernel
+:func:`~hydrofoil_env.sea.kinematics.components_point`). This module adds
+:func:`components_craft`, a faster evaluation of *the same contract* at all P points of one craft at
+one time: the per-component transcendental functions are computed branch-free (Cody-Waite
+reduction modulo pi/2 with Cephes sin/cos polynomials, exp by scaling and squaring), which lets
+LLVM vectorise the component loop (AVX2/AVX-512). It agrees with the contract kernel to a few ulp
+of the phase argument (~1e-15 relative near the origin; the argument itself carries ~1e-16 |arg|
+rounding in both kernels). The depth factor exp(-k d) is exact to 1e-13 relative for k d <= 64
+(1e-15 for k d <= 1)
+and clamped to exp(-64) beyond (an absolute error below 2e-28 of the surface value).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import KW_ONLY, InitVar, dataclass, field
+
+import numpy as np
+from numba import njit, prange
+
+from ..constants import G
+from ..validation import check_choice, check_finite, check_range
+from .core_view import SeaView, components_view
+from .regular import _check_count, _sample, _time_axis
+from .spectra import WaveSpectrum, cumulative_energy
+
+BINNINGS = ("equal_energy", "equal_width")
+"""Frequency binnings of :class:`SpectralSea`."""
+
+# Cody-Waite split of pi/2 (Cephes DP1..DP3 for pi/4, doubled): n * _PIO2_1 is exact for |n| < 2^29.
+_PIO2_1 = 2.0 * 7.85398125648498535156e-1
+_PIO2_2 = 2.0 * 3.77489470793079817668e-8
+_PIO2_3 = 2.0 * 2.69515142907905952645e-15
+_TWO_OVER_PI = 2.0 / math.pi
+# Cephes sin/cos minimax coefficients on [-pi/4, pi/4].
+_S0, _S1, _S2 = 1.58962301576546568060e-10, -2.50507477628578072866e-8, 2.75573136213857245213e-6
+_S3, _S4, _S5 = -1.98412698295895385996e-4, 8.33333333332211858878e-3, -1.66666666666666307295e-1
+_C0, _C1, _C2 = -1.13585365213876817300e-11, 2.08757008419747316778e-9, -2.75573141792967388112e-7
+_C3, _C4, _C5 = 2.48015872888517045348e-5, -1.38888888888730564116e-3, 4.16666666666665929218e-2
+_EXP_FLOOR = -64.0  # exp(-k d) is clamped at exp(-64)
+_INV_G = 1.0 / G
+# Taylor coefficients 1 / m! of exp.
+_E0 = 1.0
+_E1 = 1.0
+_E2 = 0.5
+_E3 = 0.16666666666666666
+_E4 = 0.041666666666666664
+_E5 = 0.008333333333333333
+_E6 = 0.001388888888888889
+_E7 = 0.0001984126984126984
+_E8 = 2.48015873015873e-05
+_E9 = 2.7557319223985893e-06
+_E10 = 2.755731922398589e-07
+_E11 = 2.505210838544172e-08
+_E12 = 2.08767569878681e-09
+_E13 = 1.6059043836821613e-10
+_E14 = 1.1470745597729725e-11
+_E15 = 7.647163731819816e-13
+_E16 = 4.779477332387385e-14
+
+# No 'reassoc' in the phasor pass: reassociation would break the Cody-Waite reduction.
+_FM_PHASOR = {"nsz", "arcp", "contract"}
+
+
+@njit(cache=True, fastmath=_FM_PHASOR, nogil=True)
+def _phasor_pass(kx, ky, omega, phase, k, t, x, y, depth, cbuf, sbuf, ebuf):
+    """cos, sin of kx x + ky y - omega t + phase and exp(-k depth) per component (vectorisable)."""
+    for j in range(kx.shape[0]):
+        arg = kx[j] * x + ky[j] * y - omega[j] * t + phase[j]
+        q = np.rint(arg * _TWO_OVER_PI)
+        r = ((arg - q * _PIO2_1) - q * _PIO2_2) - q * _PIO2_3
+        h = np.floor(q * 0.5)
+        swap = q - 2.0 * h  # 1 for odd quadrants
+        sign = 1.0 - 2.0 * (h - 2.0 * np.floor(h * 0.5))  # -1 for quadrants 2, 3
+        r2 = r * r
+        sr = r + r * r2 * (((((_S0 * r2 + _S1) * r2 + _S2) * r2 + _S3) * r2 + _S4) * r2 + _S5)
+        cr = 1.0 - 0.5 * r2 + r2 * r2 * (((((_C0 * r2 + _C1) * r2 + _C2) * r2 + _C3) * r2 + _C4) * r2 + _C5)
+        cbuf[j] = sign * (cr - swap * (cr + sr))
+        sbuf[j] = sign * (sr + swap * (cr - sr))
+        e = -k[j] * depth
+        e = e if e > _EXP_FLOOR else _EXP_FLOOR
+        u = e * (1.0 / 128.0)
+        # Taylor series of exp(u), |u| <= 1/2, degree 16 (truncation < 1e-19), Horner form
+        p = _E16
+        p = p * u + _E15
+        p = p * u + _E14
+        p = p * u + _E13
+        p = p * u + _E12
+        p = p * u + _E11
+        p = p * u + _E10
+        p = p * u + _E9
+        p = p * u + _E8
+        p = p * u + _E7
+        p = p * u + _E6
+        p = p * u + _E5
+        p = p * u + _E4
+        p = p * u + _E3
+        p = p * u + _E2
+        p = p * u + _E1
+        p = p * u + _E0
+        p = p * p  # seven squarings: exp(128 u)
+        p = p * p
+        p = p * p
+        p = p * p
+        p = p * p
+        p = p * p
+        p = p * p
+        ebuf[j] = p
+
+
+@njit(cache=True, fastmath=True, nogil=True)
+def components_craft_into(amp, omega, kx, ky, phase, t, pts, zeta_out, vel_out):
+    """:func:`components_point` for all P points of one craft at one time, into preallocated outputs.
+
+    Same contract and conventions as the kernel in :mod:`hydrofoil_env.sea.kinematics` (Airy
+    components zeta_j = a cos(kx x + ky y - omega t + eps), NED points, z down, depth max(z, 0)),
+    vectorised over components. Components with omega = 0 must have amp = 0.
+
+    Args:
+        amp, omega, kx, ky, phase: (N,) component arrays [m, rad/s, rad/m, rad/m, rad].
+        t: Time [s].
+        pts: (P, 3) NED points [m].
+        zeta_out: (P,) output elevation (up) [m].
+        vel_out: (P, 3) output NED orbital velocity [m/s].
+    """
+    n_comp = amp.shape[0]
+    k = omega * omega * _INV_G
+    aw = amp * omega
+    ux = np.empty(n_comp)
+    uy = np.empty(n_comp)
+    for j in range(n_comp):
+        if k[j] > 0.0:
+            ux[j] = kx[j] / k[j]
+            uy[j] = ky[j] / k[j]
+        else:
+            ux[j] = 0.0
+            uy[j] = 0.0
+    cb = np.empty(n_comp)
+    sb = np.empty(n_comp)
+    eb = np.empty(n_comp)
+    for p in range(pts.shape[0]):
+        z = pts[p, 2]
+        depth = z if z > 0.0 else 0.0
+        _phasor_pass(kx, ky, omega, phase, k, t, pts[p, 0], pts[p, 1], depth, cb, sb, eb)
+        zs = 0.0
+        vn = 0.0
+        ve = 0.0
+        vd = 0.0
+        for j in range(n_comp):
+            zs += amp[j] * cb[j]
+            vel = aw[j] * eb[j]
+            uh = vel * cb[j]
+            vn += uh * ux[j]
+            ve += uh * uy[j]
+            vd -= vel * sb[j]
+        zeta_out[p] = zs
+        vel_out[p, 0] = vn
+        vel_out[p, 1] = ve
+        vel_out[p, 2] = vd
+
+
+@njit(cache=True, nogil=True)
+def components_craft(amp, omega, kx, ky, phase, t, pts):
+    """Allocating form of :func:`components_craft_into`: returns zeta (P,) [m] and vel (P, 3) [m/s]."""
+    zeta = np.empty(pts.shape[0])
+    vel = np.empty((pts.shape[0], 3))
+    components_craft_into(amp, omega, kx, ky, phase, t, pts, zeta, vel)
+    return zeta, vel
+
+
+@njit(cache=True, nogil=True)
+def components_craft_batch(amp, omega, kx, ky, phase, t, pts):
+    """Batched :func:`components_craft` (serial): (n, N) components, t (n,), pts (n, P, 3).
+
+    Returns:
+        zeta (n, P) [m] and vel (n, P, 3) NED [m/s], as :func:`components_points`.
+    """
+    n = pts.shape[0]
+    zeta = np.empty((n, pts.shape[1]))
+    vel = np.empty((n, pts.shape[1], 3))
+    for i in range(n):
+        components_craft_into(amp[i], omega[i], kx[i], ky[i], phase[i], t[i], pts[i], zeta[i], vel[i])
+    return zeta, vel
+
+
+@njit(cache=True, parallel=True)
+def components_craft_batch_parallel(amp, omega, kx, ky, phase, t, pts):
+    """:func:`components_craft_batch` with the craft loop spread over threads (numba ``prange``)."""
+    n = pts.shape[0]
+    zeta = np.empty((n, pts.shape[1]))
+    vel = np.empty((n, pts.shape[1], 3))
+    for i in prange(n):
+        components_craft_into(amp[i], omega[i], kx[i], ky[i], phase[i], t[i], pts[i], zeta[i], vel[i])
+    return zeta, vel
+
+
+@njit(cache=True, nogil=True)
+def _track_kernel(amp, omega, kx, ky, phase, t, x, y, depth, cchi, schi):
+    """Elevation at (x, y, 0) and u (along chi), w (up) at (x, y, depth) for each time."""
+    n_t = t.shape[0]
+    elev = np.empty(n_t)
+    u = np.empty(n_t)
+    w = np.empty(n_t)
+    pts = np.zeros((2, 3))
+    zeta = np.empty(2)
+    vel = np.empty((2, 3))
+    pts[1, 2] = depth
+    for i in range(n_t):
+        pts[0, 0] = x[i]
+        pts[0, 1] = y[i]
+        pts[1, 0] = x[i]
+        pts[1, 1] = y[i]
+        components_craft_into(amp, omega, kx, ky, phase, t[i], pts, zeta, vel)
+        elev[i] = zeta[0]
+        u[i] = vel[1, 0] * cchi + vel[1, 1] * schi
+        w[i] = -vel[1, 2]
+    return elev, u, w
+
+
+def _frozen(a: np.ndarray) -> np.ndarray:
+    """A read-only contiguous float copy."""
+    out = np.array(a, dtype=float, order="C")
+    out.setflags(write=False)
+    return out
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class SpectralSea:
+    """Random earth-frame sea of ``n_components`` Airy components per craft (physics.md 3.6).
+
+    Args:
+        spectrum: Earth-frame (direction-integrated) variance spectrum.
+        heading: Mean wave heading psi relative to the course [rad], 0 = head sea.
+        rng: Generator for all random draws (frequency jitter, phases, directions); consumed at
+            construction, in that order, so long- and short-crested seas of one seed share
+            frequencies, amplitudes and phases.
+        n: Number of craft; each gets an independent realisation (row).
+        n_components: Components per craft.
+        spreading_s: cos-2s spreading exponent s > 0, or None for a long-crested sea.
+        binning: ``"equal_energy"`` or ``"equal_width"`` frequency bins.
+        energy: Fraction of m0 held by the synthesised band (equal tails).
+
+    Attributes:
+        amp, omega, kx, ky, phase: (n, N) read-only component arrays in the kernel convention
+            [m, rad/s, rad/m, rad/m, rad].
+        direction: (n, N) earth direction of travel of each component [rad] (0 = north).
+        band: (lo, hi) synthesised frequency band [rad/s].
+    """
+
+    spectrum: WaveSpectrum
+    _: KW_ONLY
+    heading: float
+    rng: InitVar[np.random.Generator]
+    n: int = 1
+    n_components: int = 200
+    spreading_s: float | None = None
+    binning: str = "equal_energy"
+    energy: float = 0.999
+    amp: np.ndarray = field(init=False, repr=False)
+    omega: np.ndarray = field(init=False, repr=False)
+    kx: np.ndarray = field(init=False, repr=False)
+    ky: np.ndarray = field(init=False, repr=False)
+    phase: np.ndarray = field(init=False, repr=False)
+    direction: np.ndarray = field(init=False, repr=False)
+    band: tuple[float, float] = field(init=False)
+
+    kind = "spectral"
+
+    def __post_init__(self, rng: np.random.Generator) -> None:
+        if not isinstance(self.spectrum, WaveSpectrum):
+            raise ValueError(f"spectrum must be a WaveSpectrum, got {type(self.spectrum).__name__}")
+        check_finite("heading", self.heading)
+        if not isinstance(rng, np.random.Generator):
+            raise ValueError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
+        n = _check_count("n", self.n)
+        n_comp = _check_count("n_components", self.n_components)
+        if n_comp > 100_000:
+            raise ValueError(f"n_components must be <= 100000, got {n_comp}")
+        if self.spreading_s is not None:
+            check_range("spreading_s", self.spreading_s, 0.0, 1000.0, lo_open=True)
+        check_choice("binning", self.binning, BINNINGS)
+        check_range("energy", self.energy, 0.5, 1.0, hi_open=True)
+
+        edges = self._bin_edges(n_comp)
+        width = np.diff(edges)
+        omega = edges[:-1] + rng.random((n, n_comp)) * width
+        phase = rng.uniform(0.0, 2.0 * math.pi, (n, n_comp))
+        chi0 = math.pi - self.heading
+        if self.spreading_s is None:
+            chi = np.full((n, n_comp), chi0)
+        else:
+            b = rng.beta(self.spreading_s + 0.5, self.spreading_s + 0.5, (n, n_comp))
+            chi = chi0 + 2.0 * np.arcsin(2.0 * b - 1.0)
+        amp = np.sqrt(2.0 * self.spectrum.density(omega) * width)
+        k = omega**2 / G
+        for name, value in (
+            ("amp", amp),
+            ("omega", omega),
+            ("kx", k * np.cos(chi)),
+            ("ky", k * np.sin(chi)),
+            ("phase", phase),
+            ("direction", chi),
+        ):
+            object.__setattr__(self, name, _frozen(value))
+        object.__setattr__(self, "band", (float(edges[0]), float(edges[-1])))
+
+    def _bin_edges(self, n_comp: int) -> np.ndarray:
+        """Bin edges [rad/s] over the band holding ``energy`` of m0 (nominal band for a calm sea)."""
+        spec = self.spectrum
+        if spec.hs == 0.0:
+            return np.linspace(0.5 * spec.omega_peak, 3.0 * spec.omega_peak, n_comp + 1)
+        lo, hi = spec.omega_range(self.energy)
+        if self.binning == "equal_width":
+            return np.linspace(lo, hi, n_comp + 1)
+        grid = spec.omega_grid()
+        cum = cumulative_energy(spec, grid)
+        c_lo, c_hi = np.interp([lo, hi], grid, cum)
+        inner = np.interp(np.linspace(c_lo, c_hi, n_comp + 1)[1:-1], cum, grid)
+        return np.concatenate(([lo], inner, [hi]))
+
+    @property
+    def mean_direction(self) -> float:
+        """Mean earth direction of wave travel chi = pi - psi [rad]."""
+        return math.pi - self.heading
+
+    @property
+    def m0(self) -> float:
+        """Target zeroth moment of the spectrum [m^2]."""
+        return self.spectrum.m0_closed_form
+
+    @property
+    def m0_realised(self) -> np.ndarray:
+        """(n,) variance of each realisation, sum a_i^2 / 2 [m^2]."""
+        return 0.5 * np.sum(self.amp**2, axis=1)
+
+    def core_view(self) -> SeaView:
+        """Mode-0 :class:`SeaView` with ``n_components`` components per craft (writeable copies)."""
+        return components_view(*(np.array(a) for a in (self.amp, self.omega, self.kx, self.ky, self.phase)))
+
+    def sample(self, t: float | np.ndarray, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Elevation and NED orbital velocity at NED points with the contract kernel.
+
+        Args:
+            t: Time [s], scalar or (n,).
+            points: (n, P, 3) or (P, 3) NED points [m].
+
+        Returns:
+            zeta (n, P) [m] (up) and vel (n, P, 3) NED [m/s].
+        """
+        arrays = (self.amp, self.omega, self.kx, self.ky, self.phase)
+        return _sample(arrays, self.n, t, points)
+
+    def track(
+        self,
+        duration: float,
+        dt: float,
+        *,
+        speed: float,
+        depth: float,
+        heading_rate: float = 0.0,
+        craft: int = 0,
+    ) -> dict[str, np.ndarray]:
+        """The sea seen by a point starting at the origin on course 0, at constant speed and turn rate.
+
+        The point follows course(t) = r t (r > 0 turns to starboard, toward +y):
+        x = (U / r) sin(r t), y = (2 U / r) sin^2(r t / 2) (straight along +x for r = 0). The field
+        is evaluated exactly at the moving point (:func:`components_craft`), so turns are valid.
+
+        Args:
+            duration: Record length [s] (``round(duration / dt)`` samples from t = 0).
+            dt: Sample step [s].
+            speed: Point speed U [m/s] (>= 0).
+            depth: Depth below the mean surface for the orbital velocity [m] (>= 0).
+            heading_rate: Constant turn rate r [rad/s].
+            craft: Which realisation (row) to use.
+
+        Returns:
+            Dict of (T,) arrays: ``t`` [s], ``x``, ``y`` [m], ``course`` [rad], ``elevation`` [m]
+            at the surface point, ``u`` [m/s] along the mean direction of wave travel chi and ``w``
+            [m/s] up at ``depth``.
+        """
+        u_pt = check_range("speed", speed, 0.0, unit="m/s")
+        s = check_range("depth", depth, 0.0, unit="m")
+        r = check_range("heading_rate", heading_rate, -2.0, 2.0, unit="rad/s")
+        if isinstance(craft, bool) or not isinstance(craft, (int, np.integer)) or not 0 <= craft < self.n:
+            raise ValueError(f"craft must be an integer in [0, {self.n}), got {craft!r}")
+        t = _time_axis(duration, dt)
+        course = r * t
+        if r == 0.0:
+            x, y = u_pt * t, np.zeros_like(t)
+        else:
+            x = (u_pt / r) * np.sin(course)
+            y = (2.0 * u_pt / r) * np.sin(0.5 * course) ** 2
+        chi = self.mean_direction
+        elev, u, w = _track_kernel(
+            self.amp[craft], self.omega[craft], self.kx[craft], self.ky[craft], self.phase[craft],
+            t, x, y, s, math.cos(chi), math.sin(chi),
+        )
+        return {"t": t, "x": x, "y": y, "course": course, "elevation": elev, "u": u, "w": w}
+
+
+__all__ = [
+    "BINNINGS",
+    "SpectralSea",
+    "components_craft",
+    "components_craft_batch",
+    "components_craft_batch_parallel",
+    "components_craft_into",
+]
