@@ -25,6 +25,7 @@ from .spectral import (
     components_craft_batch,
     components_craft_batch_parallel,
     components_craft_into,
+    components_line_into,
 )
 
 __all__ = [
@@ -46,6 +47,7 @@ __all__ = [
     "components_craft_batch",
     "components_craft_batch_parallel",
     "components_craft_into",
+    "components_line_into",
     "components_point",
     "components_points",
     "components_view",

@@ -135,6 +135,24 @@ def _phasor_pass(kx, ky, omega, phase, k, t, x, y, depth, cbuf, sbuf, ebuf):
         ebuf[j] = p
 
 
+@njit(cache=True, nogil=True)
+def _prepare(amp, omega, kx, ky):
+    """Per-component k = omega^2 / g, a omega and the unit travel direction (ux, uy)."""
+    n_comp = amp.shape[0]
+    k = omega * omega * _INV_G
+    aw = amp * omega
+    ux = np.empty(n_comp)
+    uy = np.empty(n_comp)
+    for j in range(n_comp):
+        if k[j] > 0.0:
+            ux[j] = kx[j] / k[j]
+            uy[j] = ky[j] / k[j]
+        else:
+            ux[j] = 0.0
+            uy[j] = 0.0
+    return k, aw, ux, uy
+
+
 @njit(cache=True, fastmath=True, nogil=True)
 def components_craft_into(amp, omega, kx, ky, phase, t, pts, zeta_out, vel_out):
     """:func:`components_point` for all P points of one craft at one time, into preallocated outputs.
@@ -151,17 +169,7 @@ def components_craft_into(amp, omega, kx, ky, phase, t, pts, zeta_out, vel_out):
         vel_out: (P, 3) output NED orbital velocity [m/s].
     """
     n_comp = amp.shape[0]
-    k = omega * omega * _INV_G
-    aw = amp * omega
-    ux = np.empty(n_comp)
-    uy = np.empty(n_comp)
-    for j in range(n_comp):
-        if k[j] > 0.0:
-            ux[j] = kx[j] / k[j]
-            uy[j] = ky[j] / k[j]
-        else:
-            ux[j] = 0.0
-            uy[j] = 0.0
+    k, aw, ux, uy = _prepare(amp, omega, kx, ky)
     cb = np.empty(n_comp)
     sb = np.empty(n_comp)
     eb = np.empty(n_comp)
@@ -184,6 +192,74 @@ def components_craft_into(amp, omega, kx, ky, phase, t, pts, zeta_out, vel_out):
         vel_out[p, 0] = vn
         vel_out[p, 1] = ve
         vel_out[p, 2] = vd
+
+
+@njit(cache=True, fastmath=True, nogil=True)
+def components_line_into(amp, omega, kx, ky, phase, t, p0, step, zeta_out, vel_out):
+    """The contract kernel at M equally spaced points p0 + m step, m = 0..M-1, by phasor recurrence.
+
+    Exact to rounding: per component the phasor exp(i (k.p0 - omega t + eps)) and depth factor
+    exp(-k d0) are computed once, then advanced point by point by the fixed factors
+    exp(i k.step) and exp(-k step_z) (one complex and one real multiply per point and component
+    instead of fresh sin, cos and exp). Meant for foil strips and other straight rows of points.
+    If the row is not wholly at or below the mean surface (the depth clamp max(z, 0) is not
+    linear there) or max(k) |step_z| > 64, it falls back to :func:`components_craft_into`.
+
+    Args:
+        amp, omega, kx, ky, phase: (N,) component arrays [m, rad/s, rad/m, rad/m, rad].
+        t: Time [s].
+        p0: (3,) NED position of the first point [m].
+        step: (3,) NED spacing between consecutive points [m].
+        zeta_out: (M,) output elevation (up) [m]; M sets the number of points.
+        vel_out: (M, 3) output NED orbital velocity [m/s].
+    """
+    n_pts = zeta_out.shape[0]
+    n_comp = amp.shape[0]
+    if n_pts == 0:
+        return
+    k, aw, ux, uy = _prepare(amp, omega, kx, ky)
+    k_max = 0.0
+    for j in range(n_comp):
+        k_max = max(k_max, k[j])
+    z_last = p0[2] + (n_pts - 1) * step[2]
+    if p0[2] < 0.0 or z_last < 0.0 or k_max * abs(step[2]) > -_EXP_FLOOR:
+        pts = np.empty((n_pts, 3))
+        for m in range(n_pts):
+            for c in range(3):
+                pts[m, c] = p0[c] + m * step[c]
+        components_craft_into(amp, omega, kx, ky, phase, t, pts, zeta_out, vel_out)
+        return
+    cb = np.empty(n_comp)
+    sb = np.empty(n_comp)
+    eb = np.empty(n_comp)
+    cs = np.empty(n_comp)
+    ss = np.empty(n_comp)
+    es = np.empty(n_comp)
+    zero = np.zeros(n_comp)
+    _phasor_pass(kx, ky, omega, phase, k, t, p0[0], p0[1], p0[2], cb, sb, eb)
+    _phasor_pass(kx, ky, zero, zero, k, 0.0, step[0], step[1], step[2], cs, ss, es)
+    for m in range(n_pts):
+        zs = 0.0
+        vn = 0.0
+        ve = 0.0
+        vd = 0.0
+        for j in range(n_comp):
+            c = cb[j]
+            sn = sb[j]
+            e = eb[j]
+            zs += amp[j] * c
+            vel = aw[j] * e
+            uh = vel * c
+            vn += uh * ux[j]
+            ve += uh * uy[j]
+            vd -= vel * sn
+            cb[j] = c * cs[j] - sn * ss[j]  # advance to the next point
+            sb[j] = sn * cs[j] + c * ss[j]
+            eb[j] = e * es[j]
+        zeta_out[m] = zs
+        vel_out[m, 0] = vn
+        vel_out[m, 1] = ve
+        vel_out[m, 2] = vd
 
 
 @njit(cache=True, nogil=True)
@@ -433,4 +509,5 @@ __all__ = [
     "components_craft_batch",
     "components_craft_batch_parallel",
     "components_craft_into",
+    "components_line_into",
 ]

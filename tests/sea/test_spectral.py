@@ -16,6 +16,7 @@ from hydrofoil_env.sea import (
     components_craft,
     components_craft_batch,
     components_craft_batch_parallel,
+    components_line_into,
     components_points,
     make_spectrum,
     resolve_spectrum,
@@ -235,6 +236,30 @@ def test_fast_kernel_depth_factor_exact(upper4):
         ok = k[j] * depths <= 64.0
         np.testing.assert_allclose(ratio[ok], exact[ok], rtol=1e-13)
         assert np.all(ratio[~ok] <= math.exp(-64.0) * (1 + 1e-12))
+
+
+@pytest.mark.parametrize(
+    "p0, step, count",
+    [
+        ((480.0, -3.0, 2.2), (0.0, 1.0, 0.0), 7),  # a foil's strips
+        ((480.0, -5.0, 2.2), (0.05, 0.77, 0.04), 14),  # dihedral, sloping down
+        ((480.0, -5.0, 2.9), (0.05, 0.77, -0.2), 14),  # sloping up, stays submerged
+        ((480.0, -5.0, 0.6), (0.05, 0.77, -0.2), 14),  # crosses the mean surface: fallback
+        ((10.0, 0.0, 0.0), (1.5, 0.0, 0.0), 9),  # along the surface
+        ((10.0, 0.0, 1.0), (0.0, 0.0, 30.0), 3),  # k |step_z| > 64: fallback
+        ((10.0, 0.0, 1.0), (0.3, 0.3, 0.3), 1),
+    ],
+)
+def test_line_kernel_matches_contract_kernel(upper4, p0, step, count):
+    sea = SpectralSea(upper4, heading=0.7, rng=np.random.default_rng(12), spreading_s=4.0)
+    p0, step = np.array(p0), np.array(step)
+    pts = p0 + np.arange(count)[:, None] * step
+    t = 95.3
+    z_ref, v_ref = components_points(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, np.array([t]), pts[None])
+    zeta, vel = np.empty(count), np.empty((count, 3))
+    components_line_into(sea.amp[0], sea.omega[0], sea.kx[0], sea.ky[0], sea.phase[0], t, p0, step, zeta, vel)
+    np.testing.assert_allclose(zeta, z_ref[0], rtol=0.0, atol=1e-12)
+    np.testing.assert_allclose(vel, v_ref[0], rtol=0.0, atol=1e-12)
 
 
 def test_core_view(upper4):
