@@ -26,6 +26,7 @@ from .spectral import (
     components_craft_batch_parallel,
     components_craft_into,
     components_line_into,
+    sea_points_into,
 )
 
 __all__ = [
@@ -60,6 +61,7 @@ __all__ = [
     "make_spectrum",
     "resolve_spectrum",
     "sea_at",
+    "sea_points_into",
     "sea_state_hs_tp",
     "sea_state_names",
     "table_point",

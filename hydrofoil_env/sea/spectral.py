@@ -40,14 +40,14 @@ and clamped to exp(-64) beyond (an absolute error below 2e-28 of the surface val
 from __future__ import annotations
 
 import math
-from dataclasses import KW_ONLY, InitVar, dataclass, field
+from dataclasses import KW_ONLY, InitVar, dataclass, field, fields
 
 import numpy as np
 from numba import njit, prange
 
 from ..constants import G
 from ..validation import check_choice, check_finite, check_range
-from .core_view import SeaView, components_view
+from .core_view import SeaView, components_view, sea_at
 from .regular import _check_count, _sample, _time_axis
 from .spectra import WaveSpectrum, cumulative_energy
 
@@ -298,6 +298,35 @@ def components_craft_batch_parallel(amp, omega, kx, ky, phase, t, pts):
 
 
 @njit(cache=True, nogil=True)
+def sea_points_into(mode, amp, omega, kx, ky, phase, table, t0, dt, delay0, cdx, cdy, chi_cos, chi_sin, k_c, s0,
+                    i, t, pts, offsets_b, zeta_out, vel_out):
+    """:func:`~hydrofoil_env.sea.core_view.sea_at` for all P points of craft ``i`` in one call.
+
+    Takes the :class:`SeaView` fields in order (``sea_points_into(*view, i, t, ...)``). Mode 0 uses
+    the vectorised :func:`components_craft_into`; mode 1 (table) calls ``sea_at`` point by point.
+
+    Args:
+        i: Craft index.
+        t: Time [s].
+        pts: (P, 3) NED points [m].
+        offsets_b: (P, 2) body-frame offsets (dx_b, dy_b) of the points from the CG [m] (mode 1).
+        zeta_out: (P,) output elevation (up) [m].
+        vel_out: (P, 3) output NED orbital velocity [m/s].
+    """
+    if mode == 0:
+        components_craft_into(amp[i], omega[i], kx[i], ky[i], phase[i], t, pts, zeta_out, vel_out)
+        return
+    for p in range(pts.shape[0]):
+        z, vn, ve, vd = sea_at(mode, amp, omega, kx, ky, phase, table, t0, dt, delay0, cdx, cdy, chi_cos,
+                               chi_sin, k_c, s0, i, t, pts[p, 0], pts[p, 1], pts[p, 2], offsets_b[p, 0],
+                               offsets_b[p, 1])
+        zeta_out[p] = z
+        vel_out[p, 0] = vn
+        vel_out[p, 1] = ve
+        vel_out[p, 2] = vd
+
+
+@njit(cache=True, nogil=True)
 def _track_kernel(amp, omega, kx, ky, phase, t, x, y, depth, cchi, schi):
     """Elevation at (x, y, 0) and u (along chi), w (up) at (x, y, depth) for each time."""
     n_t = t.shape[0]
@@ -407,6 +436,13 @@ class SpectralSea:
             object.__setattr__(self, name, _frozen(value))
         object.__setattr__(self, "band", (float(edges[0]), float(edges[-1])))
 
+    def __getstate__(self) -> dict:
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    def __setstate__(self, state: dict) -> None:
+        for name, value in state.items():
+            object.__setattr__(self, name, _frozen(value) if isinstance(value, np.ndarray) else value)
+
     def _bin_edges(self, n_comp: int) -> np.ndarray:
         """Bin edges [rad/s] over the band holding ``energy`` of m0 (nominal band for a calm sea)."""
         spec = self.spectrum
@@ -510,4 +546,5 @@ __all__ = [
     "components_craft_batch_parallel",
     "components_craft_into",
     "components_line_into",
+    "sea_points_into",
 ]

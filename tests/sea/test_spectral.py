@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import pickle
 
 import numpy as np
 import pytest
@@ -12,6 +13,8 @@ from hydrofoil_env.analysis.spectral import band_db_errors, band_phase_deg, cros
 from hydrofoil_env.constants import KNOT, G
 from hydrofoil_env.sea import (
     MODE_COMPONENTS,
+    MODE_TABLE,
+    SeaView,
     SpectralSea,
     components_craft,
     components_craft_batch,
@@ -21,6 +24,7 @@ from hydrofoil_env.sea import (
     make_spectrum,
     resolve_spectrum,
     sea_at,
+    sea_points_into,
 )
 from hydrofoil_env.sea.encounter import band_holding, encounter_psd_hz
 
@@ -154,6 +158,15 @@ def test_rng_is_the_only_randomness(upper4):
     assert rng2.random() == after  # the draws consume the caller's generator, deterministically
 
 
+def test_pickle_round_trip(upper4):
+    sea = SpectralSea(upper4, heading=0.2, rng=np.random.default_rng(13), n=2, spreading_s=3.0)
+    back = pickle.loads(pickle.dumps(sea))
+    assert repr(back) == repr(sea)
+    for name in ("amp", "omega", "kx", "ky", "phase", "direction"):
+        np.testing.assert_array_equal(getattr(back, name), getattr(sea, name))
+        assert not getattr(back, name).flags.writeable
+
+
 def test_calm_sea_all_zero():
     calm = make_spectrum("neumann", hs=0.0)
     sea = SpectralSea(calm, heading=0.0, rng=np.random.default_rng(0), n=2, n_components=40)
@@ -260,6 +273,22 @@ def test_line_kernel_matches_contract_kernel(upper4, p0, step, count):
     components_line_into(sea.amp[0], sea.omega[0], sea.kx[0], sea.ky[0], sea.phase[0], t, p0, step, zeta, vel)
     np.testing.assert_allclose(zeta, z_ref[0], rtol=0.0, atol=1e-12)
     np.testing.assert_allclose(vel, v_ref[0], rtol=0.0, atol=1e-12)
+
+
+def test_sea_points_into_matches_sea_at(upper4):
+    sea = SpectralSea(upper4, heading=0.4, rng=np.random.default_rng(14), n=2, n_components=64)
+    rng = np.random.default_rng(15)
+    pts = _random_points(rng, 1, 9, 40.0)[0]
+    offsets = rng.uniform(-10.0, 10.0, (9, 2))
+    one = np.ones(2)
+    table_view = SeaView(MODE_TABLE, *(np.zeros((2, 0)),) * 5, rng.normal(size=(2, 400, 3)), 0 * one, 0.1,
+                         0.5 * one, 0.01 * one, -0.02 * one, 0.6 * one, 0.8 * one, 0.05 * one, 1.0 * one)
+    for view in (sea.core_view(), table_view):
+        zeta, vel = np.empty(9), np.empty((9, 3))
+        sea_points_into(*view, 1, 12.34, pts, offsets, zeta, vel)
+        for p in range(9):
+            ref = sea_at(*view, 1, 12.34, pts[p, 0], pts[p, 1], pts[p, 2], offsets[p, 0], offsets[p, 1])
+            np.testing.assert_allclose((zeta[p], *vel[p]), ref, rtol=0.0, atol=1e-13)
 
 
 def test_core_view(upper4):
