@@ -1,0 +1,489 @@
+"""The 6-DOF derivative of one craft (numba): forces from strips, struts, hull, thrust, air, gravity.
+
+Rigid body about the CG (Fossen 2021 eq. 3.56 with the origin at the CG):
+``(M_RB + M_A) nu_dot = tau - C_RB(nu) nu``, ``C_RB(nu) nu = [m w x v; w x (I w)]``. The added
+mass M_A comes from the foil strips (heave) and struts (sway) with all couplings; its Coriolis /
+Munk terms are left out because the quasi-steady strip lift already contains the steady
+circulation forces (estimate, documented). Kinematics ``eta_dot = J(eta) nu`` with
+R = Rz(psi) Ry(theta) Rx(phi); near theta = +-90 deg cos(theta) is floored at 1e-6 so the Euler
+rates stay finite.
+
+Every strip quarter-chord point, strut and immersed hull station gets its own sea sample
+(:func:`hydrofoil_env.sea.core_view.sea_at`, with the body offsets from the CG), the local
+submergence under the instantaneous surface ``h = z_NED + zeta`` and the velocity through the
+water ``v + w x r - R^T v_orbital``. Hull stations are only sampled when they could touch the
+water (``z_keel_NED + zeta_bound > 0``).
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from ..sea.core_view import MODE_COMPONENTS, sea_at
+from .actuators import servo_rate
+from .foils import strip_coefficients, strip_force
+from .hull import station_force
+from .layout import (
+    D_KEEL_CLEAR,
+    D_SENS,
+    D_STRIP_H,
+    D_STRUT_HWET,
+    D_STRUT_Y,
+    D_TAU_FOIL,
+    D_TAU_HULL,
+    D_TAU_OTHER,
+    D_TAU_STRUT,
+    D_THRUST,
+    I_DELTA,
+    I_LIFT,
+)
+from .model import (
+    H_DX,
+    H_HALFB,
+    H_TANB,
+    H_X,
+    H_Z,
+    P_AIR_AF,
+    P_AIR_AS,
+    P_AIR_CDF,
+    P_AIR_CDS,
+    P_AIR_Z,
+    P_CLMAX,
+    P_DOWNWASH,
+    P_EMERGE,
+    P_FLAPDRAG,
+    P_FROUDE,
+    P_G,
+    P_HULL_CF,
+    P_HULL_DAMP,
+    P_IXX,
+    P_IXZ,
+    P_IYY,
+    P_IZZ,
+    P_LAG,
+    P_MASS,
+    P_PROX,
+    P_RHO,
+    P_RHO_AIR,
+    P_T_DESIGN,
+    P_T_SLOPE,
+    P_T_Z,
+    P_U_DESIGN,
+    P_VENT_LIFT,
+    P_VNOZZLE,
+    P_WAVEDRAG,
+    S_A,
+    S_ACT,
+    S_BSPAN,
+    S_CD0,
+    S_CHORD,
+    S_FRONT,
+    S_INC,
+    S_INDK,
+    S_PAIR,
+    S_REAR,
+    S_TAU,
+    S_WIDTH,
+    S_X,
+    S_Y,
+    S_Z,
+    SENS_AFT,
+    SENS_BOW,
+    SENS_FWD,
+    SENS_STEER,
+    T_ASPF,
+    T_CD0,
+    T_CHORD,
+    T_CPF,
+    T_PAIR,
+    T_STEER,
+    T_THICK,
+    T_VFAC,
+    T_X,
+    T_Y,
+    T_ZROOT,
+    T_ZSAMPLE,
+    T_ZTIP,
+)
+from .propulsion import thrust
+from .struts import strut_force
+
+__all__ = ["derivative", "sea_point", "sea_sample"]
+
+
+@njit(cache=True, nogil=True)
+def sea_point(s, i, t, x, y, z, dx_b, dy_b):
+    """:func:`sea_at` on a :class:`SeaView` NamedTuple: (zeta_up, v_n, v_e, v_d) (reference path)."""
+    return sea_at(s.mode, s.amp, s.omega, s.kx, s.ky, s.phase, s.table, s.t0, s.dt, s.delay0, s.cdx, s.cdy,
+                  s.chi_cos, s.chi_sin, s.k_c, s.s0, i, t, x, y, z, dx_b, dy_b)
+
+
+@njit(inline="always")
+def sea_sample(s, i, t, x, y, z, dx_b, dy_b):
+    """The same arithmetic as :func:`sea_at`, inlined into the derivative (hot path).
+
+    ``sea_at`` slices the (n, N) arrays per call (``amp[i]``), which costs ~0.3 us per point in
+    calm water when it is not inlined; this copy indexes them in place. A test pins it to
+    ``sea_at`` bit for bit in both modes.
+    """
+    if s.mode == MODE_COMPONENTS:
+        amp = s.amp
+        omega = s.omega
+        kx = s.kx
+        ky = s.ky
+        ph = s.phase
+        zeta = 0.0
+        vn = 0.0
+        ve = 0.0
+        vd = 0.0
+        depth = z if z > 0.0 else 0.0
+        for j in range(amp.shape[1]):
+            a = amp[i, j]
+            if a == 0.0:
+                continue
+            w = omega[i, j]
+            k = w * w / 9.80665
+            arg = kx[i, j] * x + ky[i, j] * y - w * t + ph[i, j]
+            c = math.cos(arg)
+            sn = math.sin(arg)
+            zeta += a * c
+            vel = a * w * math.exp(-k * depth)
+            uh = vel * c
+            vn += uh * kx[i, j] / k
+            ve += uh * ky[i, j] / k
+            vd -= vel * sn
+        return zeta, vn, ve, vd
+    delay = s.delay0[i] + s.cdx[i] * dx_b + s.cdy[i] * dy_b
+    tab = s.table
+    L = tab.shape[1]
+    q = (t - delay - s.t0[i]) / s.dt
+    if q <= 0.0:
+        zeta, uh, w = tab[i, 0, 0], tab[i, 0, 1], tab[i, 0, 2]
+    elif q >= L - 1:
+        zeta, uh, w = tab[i, L - 1, 0], tab[i, L - 1, 1], tab[i, L - 1, 2]
+    else:
+        j = int(q)
+        f = q - j
+        g = 1.0 - f
+        zeta = g * tab[i, j, 0] + f * tab[i, j + 1, 0]
+        uh = g * tab[i, j, 1] + f * tab[i, j + 1, 1]
+        w = g * tab[i, j, 2] + f * tab[i, j + 1, 2]
+    depth = z if z > 0.0 else 0.0
+    fac = math.exp(-s.k_c[i] * (depth - s.s0[i]))
+    return zeta, fac * uh * s.chi_cos[i], fac * uh * s.chi_sin[i], -fac * w
+
+
+@njit(cache=True, nogil=True)
+def _accel_reading(r, dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g):
+    """Vertical accelerometer at body offset r: -(specific force)_z - g [m/s^2], + = up."""
+    rx, ry, rz = r[0], r[1], r[2]
+    # velocity of the point in body axes
+    vpx = uu + q * rz - rr * ry
+    vpy = vv + rr * rx - p * rz
+    # a_z = vdot_z + (wdot x r)_z + (w x v_p)_z
+    az = dvz + dp * ry - dq * rx + p * vpy - q * vpx
+    return gbz - az - g
+
+
+@njit(cache=True, nogil=True)
+def derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full):
+    """State derivative of craft ``i`` (writes ``xdot``, ``work`` and, if ``full``, ``diag``).
+
+    Args:
+        model: :class:`~hydrofoil_env.craft.model.CraftModel`.
+        sea: :class:`~hydrofoil_env.sea.core_view.SeaView` for the batch.
+        i: Craft index in the sea view.
+        t: Time [s].
+        x: (NX,) state (layout in :mod:`hydrofoil_env.craft.layout`).
+        u: (5,) command: four actuator commands [rad], throttle [-].
+        aux: (NA,) discrete flags (ventilation state is read here, never written).
+        zeta_bound: Upper bound of the surface elevation of this craft's sea [m].
+        xdot: (NX,) output derivative.
+        work: (2 NS + 7,) output scratch: strip submergence, strip alpha_eff, strut beta_eff,
+            strut wetted depth, maximum keel immersion.
+        diag: (ND,) output diagnostics (only written if ``full``).
+        full: Also evaluate the diagnostics, sensors and every hull station.
+    """
+    strip = model.strip
+    strut = model.strut
+    hull = model.hull
+    sc = model.scal
+    ns = strip.shape[0]
+    g = sc[P_G]
+    rho = sc[P_RHO]
+    clmax = sc[P_CLMAX]
+    use_froude = sc[P_FROUDE] > 0.5
+    wave_drag = sc[P_WAVEDRAG] > 0.5
+    flap_drag = sc[P_FLAPDRAG]
+    vent_lift = sc[P_VENT_LIFT]
+    prox = sc[P_PROX]
+    emerge = sc[P_EMERGE]
+    lag = sc[P_LAG]
+    dw = sc[P_DOWNWASH]
+    aux_sv = 25  # A_STRIP_VENT
+    px, py, pz = x[0], x[1], x[2]
+    phi, th, psi = x[3], x[4], x[5]
+    uu, vv, ww, p, q, rr = x[6], x[7], x[8], x[9], x[10], x[11]
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(th), math.sin(th)
+    cp, sp = math.cos(psi), math.sin(psi)
+    R00 = cp * ct
+    R01 = -sp * cf + cp * st * sf
+    R02 = sp * sf + cp * cf * st
+    R10 = sp * ct
+    R11 = cp * cf + sf * st * sp
+    R12 = -cp * sf + st * sp * cf
+    R20 = -st
+    R21 = ct * sf
+    R22 = ct * cf
+
+    X = 0.0
+    Y = 0.0
+    Z = 0.0
+    K = 0.0
+    M = 0.0
+    N = 0.0
+    fsum = 0.0
+    fw = 0.0
+    k_first = 0.0
+    n_first = 0.0
+    y_first = 0.0
+    eps = 0.0
+    eps_done = False
+    for k in range(ns):
+        if strip[k, S_REAR] > 0.5 and not eps_done:
+            eps = dw * fsum / fw if fw > 0.0 else 0.0
+            eps_done = True
+        rx = strip[k, S_X]
+        ry = strip[k, S_Y]
+        rz = strip[k, S_Z]
+        nx = px + R00 * rx + R01 * ry + R02 * rz
+        ny = py + R10 * rx + R11 * ry + R12 * rz
+        nz = pz + R20 * rx + R21 * ry + R22 * rz
+        zeta, vn, ve, vd = sea_sample(sea, i, t, nx, ny, nz, rx, ry)
+        h = nz + zeta
+        vx = uu + q * rz - rr * ry - (R00 * vn + R10 * ve + R20 * vd)
+        vz = ww + p * ry - q * rx - (R02 * vn + R12 * ve + R22 * vd)
+        chord = strip[k, S_CHORD]
+        act = int(strip[k, S_ACT])
+        delta = x[I_DELTA + act]
+        vent = aux[aux_sv + k] > 0.5
+        clt, cd, ae = strip_coefficients(h, vx, vz, delta, vent, chord, strip[k, S_A], strip[k, S_INC],
+                                         strip[k, S_TAU], strip[k, S_CD0], strip[k, S_INDK], strip[k, S_BSPAN],
+                                         eps if strip[k, S_REAR] > 0.5 else 0.0, clmax, use_froude, wave_drag,
+                                         flap_drag, vent_lift, prox, emerge, g)
+        if lag > 0.0:
+            cl = x[I_LIFT + k]
+            vmag = math.sqrt(vx * vx + vz * vz)
+            tl = lag * chord / (vmag if vmag > 1.0 else 1.0)
+            xdot[I_LIFT + k] = (clt - cl) / tl
+        else:
+            cl = clt
+            xdot[I_LIFT + k] = 0.0
+        if strip[k, S_FRONT] > 0.5:
+            fsum += strip[k, S_WIDTH] * cl / strip[k, S_A]
+            fw += strip[k, S_WIDTH]
+        fx, fz = strip_force(0.5 * rho * chord * strip[k, S_WIDTH], vx, vz, cl, cd)
+        X += fx
+        Z += fz
+        M += rz * fx - rx * fz
+        pair = strip[k, S_PAIR]
+        if pair == 1.0:
+            k_first = ry * fz
+            n_first = -ry * fx
+        elif pair == 2.0:
+            K += k_first + ry * fz
+            N += n_first - ry * fx
+        else:
+            K += ry * fz
+            N -= ry * fx
+        work[k] = h
+        work[ns + k] = ae
+        if full:
+            diag[D_STRIP_H + k] = h
+            diag[D_STRIP_H + ns + k] = cl
+    if full:
+        diag[D_TAU_FOIL + 0] = X
+        diag[D_TAU_FOIL + 1] = Y
+        diag[D_TAU_FOIL + 2] = Z
+        diag[D_TAU_FOIL + 3] = K
+        diag[D_TAU_FOIL + 4] = M
+        diag[D_TAU_FOIL + 5] = N
+
+    # struts
+    X1, Y1, Z1, K1, M1, N1 = X, Y, Z, K, M, N
+    for s in range(strut.shape[0]):
+        rx = strut[s, T_X]
+        ry = strut[s, T_Y]
+        rz = strut[s, T_ZSAMPLE]
+        nx = px + R00 * rx + R01 * ry + R02 * rz
+        ny = py + R10 * rx + R11 * ry + R12 * rz
+        nz = pz + R20 * rx + R21 * ry + R22 * rz
+        zeta, vn, ve, vd = sea_sample(sea, i, t, nx, ny, nz, rx, ry)
+        ztip = strut[s, T_ZTIP]
+        length = ztip - strut[s, T_ZROOT]
+        hw = pz + R20 * rx + R21 * ry + R22 * ztip + zeta
+        if hw < 0.0:
+            hw = 0.0
+        elif hw > length:
+            hw = length
+        zcp = ztip - (1.0 - strut[s, T_CPF]) * hw
+        vx = uu + q * zcp - rr * ry - (R00 * vn + R10 * ve + R20 * vd)
+        vy = vv + rr * rx - p * zcp - (R01 * vn + R11 * ve + R21 * vd)
+        vent = aux[s] > 0.5
+        fx, fy, be = strut_force(hw, vx, vy, x[I_DELTA + 3], strut[s, T_STEER], vent, strut[s, T_CHORD],
+                                 strut[s, T_THICK], strut[s, T_ASPF], strut[s, T_VFAC], strut[s, T_CD0], rho, clmax)
+        X += fx
+        M += zcp * fx
+        pair = strut[s, T_PAIR]
+        if pair == 1.0:
+            y_first = fy
+            k_first = -zcp * fy
+            n_first = rx * fy - ry * fx
+        elif pair == 2.0:
+            Y += y_first + fy
+            K += k_first - zcp * fy
+            N += n_first + rx * fy - ry * fx
+        else:
+            Y += fy
+            K -= zcp * fy
+            N += rx * fy - ry * fx
+        work[2 * ns + s] = be
+        work[2 * ns + 3 + s] = hw
+        if full:
+            diag[D_STRUT_HWET + s] = hw
+            diag[D_STRUT_Y + s] = fy
+    if full:
+        diag[D_TAU_STRUT + 0] = X - X1
+        diag[D_TAU_STRUT + 1] = Y - Y1
+        diag[D_TAU_STRUT + 2] = Z - Z1
+        diag[D_TAU_STRUT + 3] = K - K1
+        diag[D_TAU_STRUT + 4] = M - M1
+        diag[D_TAU_STRUT + 5] = N - N1
+
+    # hull stations
+    X1, Y1, Z1, K1, M1, N1 = X, Y, Z, K, M, N
+    dmax = -1e300
+    cfh = sc[P_HULL_CF]
+    damp = sc[P_HULL_DAMP]
+    for j in range(hull.shape[0]):
+        rx = hull[j, H_X]
+        rz = hull[j, H_Z]
+        nz = pz + R20 * rx + R22 * rz
+        if nz + zeta_bound < 0.0 and not full:
+            if nz + zeta_bound > dmax:
+                dmax = nz + zeta_bound
+            continue
+        nx = px + R00 * rx + R02 * rz
+        ny = py + R10 * rx + R12 * rz
+        zeta, vn, ve, vd = sea_sample(sea, i, t, nx, ny, nz, rx, 0.0)
+        d = nz + zeta
+        if d > dmax:
+            dmax = d
+        if d > 0.0:
+            vx = uu + q * rz - (R00 * vn + R10 * ve + R20 * vd)
+            vy = vv + rr * rx - p * rz - (R01 * vn + R11 * ve + R21 * vd)
+            vz = ww - q * rx - (R02 * vn + R12 * ve + R22 * vd)
+            fhs, fx, fy, fz = station_force(d, vx, vy, vz, hull[j, H_DX], hull[j, H_HALFB], hull[j, H_TANB],
+                                            rho, g, cfh, damp)
+            # hydrostatic force is earth-up: body components R^T (0, 0, -fhs)
+            fx -= R20 * fhs
+            fy -= R21 * fhs
+            fz -= R22 * fhs
+            X += fx
+            Y += fy
+            Z += fz
+            K += -rz * fy
+            M += rz * fx - rx * fz
+            N += rx * fy
+    work[2 * ns + 6] = dmax
+    if full:
+        diag[D_TAU_HULL + 0] = X - X1
+        diag[D_TAU_HULL + 1] = Y - Y1
+        diag[D_TAU_HULL + 2] = Z - Z1
+        diag[D_TAU_HULL + 3] = K - K1
+        diag[D_TAU_HULL + 4] = M - M1
+        diag[D_TAU_HULL + 5] = N - N1
+        diag[D_KEEL_CLEAR] = -dmax
+
+    # thrust and air drag
+    tr = thrust(u[4], uu, sc[P_T_DESIGN], sc[P_U_DESIGN], sc[P_T_SLOPE], sc[P_VNOZZLE] > 0.5)
+    fxa = -0.5 * sc[P_RHO_AIR] * sc[P_AIR_CDF] * sc[P_AIR_AF] * abs(uu) * uu
+    fya = -0.5 * sc[P_RHO_AIR] * sc[P_AIR_CDS] * sc[P_AIR_AS] * abs(vv) * vv
+    za = sc[P_AIR_Z]
+    X += tr + fxa
+    Y += fya
+    K -= za * fya
+    M += sc[P_T_Z] * tr + za * fxa
+    if full:
+        diag[D_TAU_OTHER + 0] = tr + fxa
+        diag[D_TAU_OTHER + 1] = fya
+        diag[D_TAU_OTHER + 2] = 0.0
+        diag[D_TAU_OTHER + 3] = -za * fya
+        diag[D_TAU_OTHER + 4] = sc[P_T_Z] * tr + za * fxa
+        diag[D_TAU_OTHER + 5] = 0.0
+        diag[D_THRUST] = tr
+
+    # gravity (about the CG: no moment)
+    mass = sc[P_MASS]
+    mg = mass * g
+    X += -mg * st
+    Y += mg * ct * sf
+    Z += mg * ct * cf
+
+    # rigid-body Coriolis about the CG
+    ixx, iyy, izz, ixz = sc[P_IXX], sc[P_IYY], sc[P_IZZ], sc[P_IXZ]
+    hx = ixx * p - ixz * rr
+    hy = iyy * q
+    hz = -ixz * p + izz * rr
+    f0 = X - mass * (q * ww - rr * vv)
+    f1 = Y - mass * (rr * uu - p * ww)
+    f2 = Z - mass * (p * vv - q * uu)
+    f3 = K - (q * hz - rr * hy)
+    f4 = M - (rr * hx - p * hz)
+    f5 = N - (p * hy - q * hx)
+    mi = model.minv
+    for a in range(6):
+        xdot[6 + a] = (mi[a, 0] * f0 + mi[a, 1] * f1 + mi[a, 2] * f2
+                       + mi[a, 3] * f3 + mi[a, 4] * f4 + mi[a, 5] * f5)
+
+    # kinematics
+    xdot[0] = R00 * uu + R01 * vv + R02 * ww
+    xdot[1] = R10 * uu + R11 * vv + R12 * ww
+    xdot[2] = R20 * uu + R21 * vv + R22 * ww
+    ctg = ct
+    if abs(ctg) < 1e-6:
+        ctg = 1e-6 if ctg >= 0.0 else -1e-6
+    qs = q * sf + rr * cf
+    xdot[3] = p + qs * st / ctg
+    xdot[4] = q * cf - rr * sf
+    xdot[5] = qs / ctg
+
+    # servos
+    sv = model.servo
+    for a in range(4):
+        xdot[I_DELTA + a] = servo_rate(u[a], x[I_DELTA + a], sv[a, 0], sv[a, 1], sv[a, 2])
+
+    if full:
+        se = model.sens
+        gbz = g * ct * cf
+        dvx, dvy, dvz = xdot[6], xdot[7], xdot[8]
+        dp, dq, dr = xdot[9], xdot[10], xdot[11]
+        diag[D_SENS + 0] = phi
+        diag[D_SENS + 1] = th
+        diag[D_SENS + 2] = p
+        diag[D_SENS + 3] = q
+        diag[D_SENS + 4] = rr
+        diag[D_SENS + 5] = gbz - dvz - p * vv + q * uu - g
+        diag[D_SENS + 6] = _accel_reading(se[SENS_STEER], dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g)
+        diag[D_SENS + 7] = _accel_reading(se[SENS_FWD], dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g)
+        diag[D_SENS + 8] = _accel_reading(se[SENS_AFT], dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g)
+        bx, by, bz = se[SENS_BOW, 0], se[SENS_BOW, 1], se[SENS_BOW, 2]
+        nx = px + R00 * bx + R01 * by + R02 * bz
+        ny = py + R10 * bx + R11 * by + R12 * bz
+        nz = pz + R20 * bx + R21 * by + R22 * bz
+        zeta, vn, ve, vd = sea_sample(sea, i, t, nx, ny, nz, bx, by)
+        diag[D_SENS + 9] = -(nz + zeta)
+        diag[D_SENS + 10] = uu

@@ -1,0 +1,83 @@
+"""Index constants of the core's per-craft arrays (re-exported by :mod:`hydrofoil_env.sim.state`).
+
+State ``x`` (NX = 16 + NS): eta = [x, y, z, phi, theta, psi] (NED position [m], Euler angles
+[rad]), nu = [u, v, w, p, q, r] (body velocities [m/s, rad/s]), the four actuator positions
+[rad] (port flap, starboard flap, single-foil flap, rudder) and NS unsteady-lift states (strip
+C_L; inert when the lift lag is off).
+
+Command ``u`` (5): the four actuator commands [rad] and the throttle [0, 1].
+
+Flags ``aux`` (NA = 25 + NS), discrete, updated once per step (never inside RK4 stages): strut
+ventilated (3), foil broached now (3: any strip out of the water), broach events per foil (3),
+hull contact now, hull contact events, actuator saturated now (4), saturated-step counts (4),
+strut ventilation events (3), strip ventilation events per foil (3), strip ventilated (NS).
+
+Diagnostics ``diag`` (ND = 43 + 2 NS): force/moment [N, N m] about the CG from foils, struts,
+hull and (thrust + air) (4 x 6), thrust [N], strut wetted depth [m] (3) and side force [N] (3),
+keel clearance [m] (min over stations of the height of the keel above the local surface),
+11 sensor channels (see ``SENSOR_NAMES``), strip submergence [m] (NS), strip C_L (NS).
+"""
+
+from __future__ import annotations
+
+IX, IY, IZ, IPHI, ITHETA, IPSI, IU, IV, IW, IP, IQ, IR = range(12)
+I_DELTA = 12
+I_LIFT = 16
+N_FIXED_STATE = 16
+STATE_NAMES = ("x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
+               "delta_port", "delta_stbd", "delta_single", "delta_rudder")
+
+C_PORT, C_STBD, C_SINGLE, C_RUDDER, C_THROTTLE = range(5)
+N_CMD = 5
+COMMAND_NAMES = ("delta_port", "delta_stbd", "delta_single", "delta_rudder", "throttle")
+
+A_STRUT_VENT = 0
+A_BROACH_NOW = 3
+A_BROACH_COUNT = 6
+A_HULL_NOW = 9
+A_HULL_COUNT = 10
+A_SAT_NOW = 11
+A_SAT_COUNT = 15
+A_STRUT_VENT_COUNT = 19
+A_STRIP_VENT_COUNT = 22
+A_STRIP_VENT = 25
+N_FIXED_AUX = 25
+
+D_TAU_FOIL = 0
+D_TAU_STRUT = 6
+D_TAU_HULL = 12
+D_TAU_OTHER = 18
+D_THRUST = 24
+D_STRUT_HWET = 25
+D_STRUT_Y = 28
+D_KEEL_CLEAR = 31
+D_SENS = 32
+D_STRIP_H = 43
+N_FIXED_DIAG = 43
+
+SENSOR_NAMES = ("phi", "theta", "p", "q", "r", "az_cg", "az_steering", "az_fwd", "az_aft",
+                "bow_height", "speed")
+N_SENS = 11
+
+# scratch written by every derivative evaluation (read by the once-per-step flag update)
+W_H = 0  # strip submergence (NS); then alpha_eff (NS) at NS, strut beta_eff (3), strut h_wet (3), keel immersion
+
+
+def n_state(ns: int) -> int:
+    """State length for NS strips."""
+    return N_FIXED_STATE + ns
+
+
+def n_aux(ns: int) -> int:
+    """Flag-array length for NS strips."""
+    return N_FIXED_AUX + ns
+
+
+def n_diag(ns: int) -> int:
+    """Diagnostics length for NS strips."""
+    return N_FIXED_DIAG + 2 * ns
+
+
+def n_work(ns: int) -> int:
+    """Scratch length for NS strips."""
+    return 2 * ns + 7

@@ -1,0 +1,278 @@
+"""The batched simulation core: fixed-step RK4 of craft + actuators in the sea, looped inside numba.
+
+``step`` is one RK4 step for n craft; ``advance`` does ``n_steps`` of them in one call (the loop
+runs inside numba, so the Python overhead is paid once per call). Per step and craft:
+
+1. k1 = f(x_n) (this also fills the scratch with strip submergence, alpha_eff, strut sideslip,
+   wetted depths and keel immersion);
+2. the discrete flags are updated from that scratch (ventilation hysteresis of strips and struts,
+   broach / hull-contact events, actuator saturation); if a ventilation flag changed, k1 is
+   re-evaluated with the new flags. Flags never change inside the RK4 stages;
+3. k2, k3, k4 and x_{n+1} = x_n + dt/6 (k1 + 2 k2 + 2 k3 + k4).
+
+Commands are held constant over a call (zero-order hold). Each craft is integrated independently,
+so a batch of n gives bit-identical results to n single runs. For n >= 2 the craft are spread
+over the cores with ``prange`` (same per-craft code, same results).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from ..craft.actuators import servo_saturated
+from ..craft.dynamics import derivative
+from ..craft.layout import (
+    A_BROACH_COUNT,
+    A_BROACH_NOW,
+    A_HULL_COUNT,
+    A_HULL_NOW,
+    A_SAT_COUNT,
+    A_SAT_NOW,
+    A_STRIP_VENT,
+    A_STRIP_VENT_COUNT,
+    A_STRUT_VENT,
+    A_STRUT_VENT_COUNT,
+    I_DELTA,
+)
+from ..craft.model import (
+    P_REWET_A,
+    P_REWET_H,
+    P_VENT_IN,
+    S_CHORD,
+    S_FOIL,
+    T_REWET,
+    T_VBETA,
+    CraftModel,
+)
+from ..sea.core_view import MODE_COMPONENTS, SeaView
+from ..validation import check_range
+from .state import CoreState, layout, validate_command, validate_state
+
+__all__ = ["advance", "evaluate", "sea_bound", "step"]
+
+
+@njit(cache=True, nogil=True)
+def update_flags(model, x, u, aux, work):
+    """Once-per-step update of the discrete flags from the scratch of the last evaluation.
+
+    Returns:
+        True if a ventilation flag changed (the derivative must be re-evaluated).
+    """
+    strip = model.strip
+    strut = model.strut
+    sc = model.scal
+    ns = strip.shape[0]
+    changed = False
+    vin = sc[P_VENT_IN]
+    rwh = sc[P_REWET_H]
+    rwa = sc[P_REWET_A]
+    b0 = False
+    b1 = False
+    b2 = False
+    for k in range(ns):
+        r = work[k] / strip[k, S_CHORD]
+        ae = work[ns + k]
+        f = int(strip[k, S_FOIL])
+        if aux[A_STRIP_VENT + k] < 0.5:
+            if r < vin:
+                aux[A_STRIP_VENT + k] = 1.0
+                aux[A_STRIP_VENT_COUNT + f] += 1.0
+                changed = True
+        elif r > rwh and abs(ae) < rwa:
+            aux[A_STRIP_VENT + k] = 0.0
+            changed = True
+        if work[k] < 0.0:
+            if f == 0:
+                b0 = True
+            elif f == 1:
+                b1 = True
+            else:
+                b2 = True
+    for f in range(3):
+        now = b0 if f == 0 else (b1 if f == 1 else b2)
+        if now and aux[A_BROACH_NOW + f] < 0.5:
+            aux[A_BROACH_COUNT + f] += 1.0
+        aux[A_BROACH_NOW + f] = 1.0 if now else 0.0
+    for s in range(strut.shape[0]):
+        be = abs(work[2 * ns + s])
+        hw = work[2 * ns + 3 + s]
+        vb = strut[s, T_VBETA]
+        if aux[A_STRUT_VENT + s] < 0.5:
+            if be > vb and hw > 0.0:
+                aux[A_STRUT_VENT + s] = 1.0
+                aux[A_STRUT_VENT_COUNT + s] += 1.0
+                changed = True
+        elif be < strut[s, T_REWET] * vb:
+            aux[A_STRUT_VENT + s] = 0.0
+            changed = True
+    contact = work[2 * ns + 6] > 0.0
+    if contact and aux[A_HULL_NOW] < 0.5:
+        aux[A_HULL_COUNT] += 1.0
+    aux[A_HULL_NOW] = 1.0 if contact else 0.0
+    sv = model.servo
+    for a in range(4):
+        s = servo_saturated(u[a], x[I_DELTA + a], sv[a, 0], sv[a, 1], sv[a, 2])
+        aux[A_SAT_NOW + a] = s
+        aux[A_SAT_COUNT + a] += s
+    return changed
+
+
+@njit(cache=True, nogil=True)
+def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record):
+    """Advance craft ``i`` by ``n_steps`` RK4 steps in place (``x``, ``aux``), optionally recording.
+
+    When ``record`` is set, ``rec_x[s]``, ``rec_aux[s]`` and ``rec_diag[s]`` receive the state,
+    flags and diagnostics at the *start* of step s (time t0 + s dt).
+    """
+    nx = x.shape[0]
+    ns = model.strip.shape[0]
+    k1 = np.empty(nx)
+    k2 = np.empty(nx)
+    k3 = np.empty(nx)
+    k4 = np.empty(nx)
+    xs = np.empty(nx)
+    work = np.empty(2 * ns + 7)
+    diag = np.empty(43 + 2 * ns)
+    h = 0.5 * dt
+    for s in range(n_steps):
+        t = t0 + s * dt
+        derivative(model, sea, i, t, x, u, aux, zb, k1, work, diag, record)
+        if update_flags(model, x, u, aux, work):
+            derivative(model, sea, i, t, x, u, aux, zb, k1, work, diag, record)
+        if record:
+            rec_x[s, :] = x
+            rec_aux[s, :] = aux
+            rec_diag[s, :] = diag
+        for j in range(nx):
+            xs[j] = x[j] + h * k1[j]
+        derivative(model, sea, i, t + h, xs, u, aux, zb, k2, work, diag, False)
+        for j in range(nx):
+            xs[j] = x[j] + h * k2[j]
+        derivative(model, sea, i, t + h, xs, u, aux, zb, k3, work, diag, False)
+        for j in range(nx):
+            xs[j] = x[j] + dt * k3[j]
+        derivative(model, sea, i, t + dt, xs, u, aux, zb, k4, work, diag, False)
+        for j in range(nx):
+            x[j] = x[j] + (dt / 6.0) * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+
+
+@njit(cache=True, nogil=True)
+def _advance_serial(model, sea, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record):
+    for i in range(x.shape[0]):
+        advance_one(model, sea, i, x[i], u[i], aux[i], t[i], dt, n_steps, zb[i], rec_x[i], rec_aux[i],
+                    rec_diag[i], record)
+
+
+@njit(cache=True, parallel=True)
+def _advance_parallel(model, sea, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record):
+    for i in prange(x.shape[0]):
+        advance_one(model, sea, i, x[i], u[i], aux[i], t[i], dt, n_steps, zb[i], rec_x[i], rec_aux[i],
+                    rec_diag[i], record)
+
+
+@njit(cache=True, nogil=True)
+def _evaluate(model, sea, x, u, aux, t, zb, xdot, diag):
+    ns = model.strip.shape[0]
+    work = np.empty(2 * ns + 7)
+    for i in range(x.shape[0]):
+        derivative(model, sea, i, t[i], x[i], u[i], aux[i], zb[i], xdot[i], work, diag[i], True)
+
+
+def sea_bound(sea: SeaView) -> np.ndarray:
+    """Upper bound of the surface elevation per craft [m] (sum of amplitudes, or table maximum)."""
+    if sea.mode == MODE_COMPONENTS:
+        return np.abs(sea.amp).sum(axis=1) + 1e-9
+    return np.abs(sea.table[:, :, 0]).max(axis=1) + 1e-9
+
+
+def _check_sea(sea: SeaView, n: int) -> None:
+    if not isinstance(sea, SeaView):
+        raise ValueError(f"sea must be a SeaView (use the sea's core_view()), got {type(sea).__name__}")
+    if sea.amp.shape[0] != n or sea.table.shape[0] != n:
+        raise ValueError(f"sea view is for {sea.amp.shape[0]} craft, the state for {n}")
+
+
+def _times(t: float | np.ndarray, n: int) -> np.ndarray:
+    tt = np.ascontiguousarray(np.broadcast_to(np.asarray(t, dtype=float), (n,)), dtype=float)
+    if not np.isfinite(tt).all():
+        raise ValueError(f"t must be finite, got {t!r}")
+    return tt
+
+
+def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaView, t: float | np.ndarray,
+            dt: float, n_steps: int, *, record: bool = False, zeta_bound: np.ndarray | None = None,
+            parallel: bool | None = None, validate: bool = True):
+    """Advance n craft by ``n_steps`` fixed RK4 steps with the command held.
+
+    Args:
+        model: The craft model.
+        state: State of n craft (not modified).
+        command: (5,) or (n, 5) command: actuator commands [rad] and throttle [0, 1].
+        sea: The sea view for n craft.
+        t: Start time [s] (scalar or (n,)).
+        dt: Physics step [s].
+        n_steps: Number of steps (>= 0).
+        record: Also return the per-step records (x, aux, diag) at the start of each step.
+        zeta_bound: Optional precomputed :func:`sea_bound` (saves work when called repeatedly).
+        parallel: Spread craft over the cores (default: n >= 2).
+        validate: Check state and command (cheap; turn off only in trusted inner loops).
+
+    Returns:
+        The new :class:`CoreState`, or ``(state, (rec_x, rec_aux, rec_diag))`` if ``record``.
+    """
+    if validate:
+        state = validate_state(model, state)
+        n = state.x.shape[0]
+        u = validate_command(command, n)
+        _check_sea(sea, n)
+        check_range("dt", dt, 0.0, 1.0, lo_open=True, unit="s")
+        if not isinstance(n_steps, (int, np.integer)) or n_steps < 0:
+            raise ValueError(f"n_steps must be a non-negative integer, got {n_steps!r}")
+        x = state.x.copy()
+        aux = state.aux.copy()
+    else:
+        n = state.x.shape[0]
+        u = np.ascontiguousarray(np.broadcast_to(np.asarray(command, dtype=float), (n, 5)))
+        x = state.x.copy()
+        aux = state.aux.copy()
+    tt = _times(t, n)
+    zb = sea_bound(sea) if zeta_bound is None else np.ascontiguousarray(zeta_bound, dtype=float)
+    lay = layout(model)
+    m = int(n_steps) if record else 0
+    rec_x = np.empty((n, m, lay.n_state))
+    rec_aux = np.empty((n, m, lay.n_aux))
+    rec_diag = np.empty((n, m, lay.n_diag))
+    if parallel is None:
+        parallel = n >= 2
+    fn = _advance_parallel if parallel else _advance_serial
+    fn(model, sea, x, u, aux, tt, float(dt), int(n_steps), zb, rec_x, rec_aux, rec_diag, bool(record))
+    new = CoreState(x, aux)
+    if record:
+        return new, (rec_x, rec_aux, rec_diag)
+    return new
+
+
+def step(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaView, t: float | np.ndarray,
+         dt: float) -> CoreState:
+    """One RK4 step of n craft (see :func:`advance`)."""
+    return advance(model, state, command, sea, t, dt, 1)
+
+
+def evaluate(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaView,
+             t: float | np.ndarray = 0.0, *, zeta_bound: np.ndarray | None = None):
+    """State derivative and diagnostics (forces, sensors, submergence) of n craft at one instant.
+
+    Returns:
+        (xdot (n, NX), diag (n, ND)).
+    """
+    state = validate_state(model, state)
+    n = state.x.shape[0]
+    u = validate_command(command, n)
+    _check_sea(sea, n)
+    lay = layout(model)
+    xdot = np.zeros((n, lay.n_state))
+    diag = np.zeros((n, lay.n_diag))
+    zb = sea_bound(sea) if zeta_bound is None else np.ascontiguousarray(zeta_bound, dtype=float)
+    _evaluate(model, sea, state.x, u, state.aux, _times(t, n), zb, xdot, diag)
+    return xdot, diag
