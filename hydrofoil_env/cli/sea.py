@@ -71,6 +71,16 @@ def _validate(args: argparse.Namespace) -> None:
         raise ValueError(f"--depth-m must be in [0, 50] m, got {args.depth_m}")
 
 
+def _first_craft(series: dict[str, np.ndarray], duration: float, dt: float) -> dict[str, np.ndarray]:
+    """Row 0 of (n, T) series, cut to round(duration / dt) samples, with only t, elevation, u, w."""
+    m = int(round(duration / dt))
+    out = {}
+    for key in ("t", "elevation", "u", "w"):
+        v = np.asarray(series[key])
+        out[key] = (v[0] if v.ndim == 2 else v)[:m]
+    return out
+
+
 def run(args: argparse.Namespace) -> dict:
     """Generate and check the sea; return the JSON-able result (with the series under ``_series``)."""
     _validate(args)
@@ -90,7 +100,8 @@ def run(args: argparse.Namespace) -> dict:
     if args.generator == "regular":
         sea = make_sea("regular", rng=rng, speed=speed, heading=heading,
                        wave_height=args.wave_height_ft * FOOT, wave_length=args.wave_length_ft * FOOT)
-        series = sea.track(args.duration_s, args.dt, speed=speed, depth=args.depth_m)
+        series = _first_craft(sea.track(args.duration_s, args.dt, speed=speed, depth=args.depth_m),
+                              args.duration_s, args.dt)
         zeta = series["elevation"]
         m0_target = (sea.wave_height / 2.0) ** 2 / 2.0
         f_e = abs(sea.encounter_frequency(speed)) / (2 * math.pi)
@@ -114,6 +125,7 @@ def run(args: argparse.Namespace) -> dict:
             series = sea.generate(args.duration_s)
         else:
             series = sea.track(args.duration_s, args.dt, speed=speed, depth=args.depth_m)
+        series = _first_craft(series, args.duration_s, args.dt)
         check = random_sea_check(series, spectrum, speed=speed, heading=heading, dt=args.dt)
         welch = check.pop("welch", None)
         result.update(
