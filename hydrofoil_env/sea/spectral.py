@@ -26,15 +26,20 @@ Realisation (drawn once, at construction, from the caller's ``np.random.Generato
   spectra; it is not a full double-summation field.
 
 Kernels. The field is exported unchanged to the craft core (mode 0 ``SeaView``, contract kernel
-:func:`~hydrofoil_env.sea.kinematics.components_point`). This module adds
-:func:`components_craft`, a faster evaluation of *the same contract* at all P points of one craft at
-one time: the per-component transcendental functions are computed branch-free (Cody-Waite
-reduction modulo pi/2 with Cephes sin/cos polynomials, exp by scaling and squaring), which lets
-LLVM vectorise the component loop (AVX2/AVX-512). It agrees with the contract kernel to a few ulp
-of the phase argument (~1e-15 relative near the origin; the argument itself carries ~1e-16 |arg|
-rounding in both kernels). The depth factor exp(-k d) is exact to 1e-13 relative for k d <= 64
-(1e-15 for k d <= 1)
-and clamped to exp(-64) beyond (an absolute error below 2e-28 of the surface value).
+:func:`~hydrofoil_env.sea.kinematics.components_point`). This module adds faster evaluations of
+*the same contract* (documented new functions; the contract kernel is untouched):
+
+* :func:`components_craft_into` / :func:`components_craft`: all P points of one craft at one time.
+  The per-component sin, cos and exp are computed branch-free (Cody-Waite reduction modulo pi/2
+  with the Cephes sin/cos polynomials; exp(-k d) by a degree-16 Taylor series of exp(-k d / 128)
+  and seven squarings), which lets LLVM vectorise the component loop (AVX2/AVX-512). Agreement
+  with the contract kernel: a few ulp of the phase argument (~1e-15 near the origin; the argument
+  itself carries ~1e-16 |arg| rounding in both kernels); exp(-k d) to 1e-13 relative for
+  k d <= 64, clamped at exp(-64) beyond (below 2e-28 of the surface value).
+* :func:`components_line_into`: a straight row of equally spaced points (foil strips) by phasor
+  recurrence along the row, exact to rounding.
+* :func:`components_craft_batch` (serial) and :func:`components_craft_batch_parallel` (prange)
+  over n craft; :func:`sea_points_into`: ``sea_at`` for all points of a craft, any view mode.
 """
 
 from __future__ import annotations
