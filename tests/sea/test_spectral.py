@@ -223,11 +223,12 @@ def test_fast_kernel_matches_contract_kernel(upper4, spread, t):
     atol = 1e-13 * (1.0 + np.max(sea.omega**2 / G) * spread + np.max(sea.omega) * t)
     np.testing.assert_allclose(z_b, z_ref, rtol=0.0, atol=atol)
     np.testing.assert_allclose(v_b, v_ref, rtol=0.0, atol=atol)
-    np.testing.assert_array_equal(z_p, z_b)
-    np.testing.assert_array_equal(v_p, v_b)
+    # same kernel, possibly inlined with another summation order: equal to rounding
+    np.testing.assert_allclose(z_p, z_b, rtol=0.0, atol=1e-14)
+    np.testing.assert_allclose(v_p, v_b, rtol=0.0, atol=1e-14)
     z1, v1 = components_craft(sea.amp[1], sea.omega[1], sea.kx[1], sea.ky[1], sea.phase[1], t, pts[1])
-    np.testing.assert_array_equal(z1, z_b[1])
-    np.testing.assert_array_equal(v1, v_b[1])
+    np.testing.assert_allclose(z1, z_b[1], rtol=0.0, atol=1e-14)
+    np.testing.assert_allclose(v1, v_b[1], rtol=0.0, atol=1e-14)
 
 
 def test_fast_kernel_depth_factor_exact(upper4):
