@@ -461,17 +461,23 @@ def ref70(**overrides: object) -> CraftParams:
     """REF-70: the paper's 70-ton, 40-kn craft, conventional layout (physics.md 1.4; estimates).
 
     Forward foil 6.0 m x 1.25 m split port/stbd (two 3.0 m halves, each on its own strut, 5 strips
-    each), aft foil 3.6 m x 0.90 m on the steerable aft strut (6 strips), 14.5 m apart with the
+    each), aft foil 4.5 m x 0.90 m on the steerable aft strut (6 strips), 14.5 m apart with the
     CG placed for a 70/30 load split (x_f = +4.35 m, x_a = -10.15 m). Masses and inertias as
     physics.md 1.4 (radii of gyration 0.35 B, 0.25 L, 0.27 L).
 
-    Stability choice (estimate, documented): with physics.md's areas the foils are close to the
-    neutral point in pitch (sum S a x ~ +9 m^3/rad without downwash), but the long lever arms give
-    a pitch damping M_q ~ -2e7 N m s large enough that the short-period mode is stable; the
-    downwash d(eps)/d(alpha) = 0.3 (low end of 0.3-0.5) is kept. The open-loop eigenvalues at trim
-    are printed by ``sim.trim.linearise`` and reported in the tests: the short-period pair is well
-    damped, the heave/phugoid modes are slow and near neutral (fully submerged foils have almost no
-    height stiffness; the finite-Froude depth factor even makes it very slightly negative).
+    Stability choice (estimate, documented): with physics.md's 3.6 m x 0.90 m aft foil the craft
+    sits close to its neutral point (sum of S a x over the foils ~ +9 m^3/rad before downwash) and
+    the open-loop longitudinal modes include a slow divergent oscillation (+0.071 +- 0.086j 1/s with
+    d(eps)/d(alpha) = 0.3). Like real conventional designs we give the aft foil more area, 4.5 m
+    span (4.05 m^2, AR 5.0, trim C_L ~ 0.24 instead of 0.30), which adds a modest static margin.
+    Longitudinal eigenvalues at trim (40 kn, h0 = 1.9 m, z/theta/u/w/q): -8.95, -4.95, -0.068,
+    -0.055 +- 0.083j 1/s: all stable. The aft incidence 4.6 deg keeps the trim flaps below 1 deg.
+
+    Laterally the open-loop craft is unstable (roll-sway divergence, +0.94 1/s): the struts' side
+    force acts ~5 m below the CG, so a rolled craft slips towards the low side and the strut force
+    rolls it further, like an inverted pendulum on the struts (negative roll stiffness ~ W z_cp =
+    3.6 MN m/rad against ~0.03 MN m/rad from the foils' depth factor). Fully submerged craft rely on
+    the ACS for roll; symmetric flight stays exactly symmetric in the core (paired summation).
 
     Args:
         **overrides: Fields of :class:`CraftParams` to replace.
@@ -485,7 +491,7 @@ def ref70(**overrides: object) -> CraftParams:
                    incidence=4.9 * DEG, n_strips=5, actuator=0),
         FoilParams(name="fwd_stbd", x=xf, y=1.5, z=_FOIL_Z, span=3.0, chord=1.25, effective_span=6.0,
                    incidence=4.9 * DEG, n_strips=5, actuator=1),
-        FoilParams(name="aft", x=xa, y=0.0, z=_FOIL_Z, span=3.6, chord=0.90, incidence=6.6 * DEG,
+        FoilParams(name="aft", x=xa, y=0.0, z=_FOIL_Z, span=4.5, chord=0.90, incidence=4.6 * DEG,
                    n_strips=6, actuator=2),
     )
     struts = (
@@ -509,6 +515,11 @@ def ref70_canard(**overrides: object) -> CraftParams:
     Single 3.6 m x 0.90 m foil forward on the steerable bow strut (rudder), split 6.0 m x 1.25 m
     foil aft on two struts. The CG sits 14.5 m x 0.3 behind the bow foil (x_f = +10.15 m,
     x_a = -4.35 m). Downwash acts on the aft (split) foil. Propulsion at the stern.
+
+    Open loop this variant is longitudinally unstable (a slow real divergence of about +0.2 1/s
+    and +0.04 1/s at 40 kn, plus the roll-sway divergence common to both sets): a small bow foil
+    is not enough of a canard to give static margin with these areas. It trims and flies under
+    closed-loop control; no parameter was tuned for its open-loop stability.
 
     Args:
         **overrides: Fields of :class:`CraftParams` to replace.

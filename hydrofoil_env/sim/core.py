@@ -11,14 +11,19 @@ runs inside numba, so the Python overhead is paid once per call). Per step and c
 3. k2, k3, k4 and x_{n+1} = x_n + dt/6 (k1 + 2 k2 + 2 k3 + k4).
 
 Commands are held constant over a call (zero-order hold). Each craft is integrated independently,
-so a batch of n gives bit-identical results to n single runs. For n >= 2 the craft are spread
-over the cores with ``prange`` (same per-craft code, same results).
+so a batch of n gives bit-identical results to n single runs. Large batches are split into one
+contiguous chunk per core and run in threads (the kernel releases the GIL); it is the same compiled
+per-craft code, so the results do not depend on the split (no ``prange``: that would compile the
+whole core a second time).
 """
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from ..craft.actuators import servo_saturated
 from ..craft.dynamics import derivative
@@ -164,19 +169,17 @@ def _advance_serial(model, sea, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, r
                     rec_diag[i], record)
 
 
-@njit(cache=True, parallel=True)
-def _advance_parallel(model, sea, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record):
-    for i in prange(x.shape[0]):
-        advance_one(model, sea, i, x[i], u[i], aux[i], t[i], dt, n_steps, zb[i], rec_x[i], rec_aux[i],
-                    rec_diag[i], record)
-
-
 @njit(cache=True, nogil=True)
 def _evaluate(model, sea, x, u, aux, t, zb, xdot, diag):
     ns = model.strip.shape[0]
     work = np.empty(2 * ns + 7)
     for i in range(x.shape[0]):
         derivative(model, sea, i, t[i], x[i], u[i], aux[i], zb[i], xdot[i], work, diag[i], True)
+
+
+def _slice_view(sea: SeaView, a: int, b: int) -> SeaView:
+    """The view of craft a..b-1 (C-contiguous row slices, same numba types)."""
+    return SeaView(*(f[a:b] if isinstance(f, np.ndarray) else f for f in sea))
 
 
 def sea_bound(sea: SeaView) -> np.ndarray:
@@ -215,7 +218,7 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
         n_steps: Number of steps (>= 0).
         record: Also return the per-step records (x, aux, diag) at the start of each step.
         zeta_bound: Optional precomputed :func:`sea_bound` (saves work when called repeatedly).
-        parallel: Spread craft over the cores (default: n >= 2).
+        parallel: Split the batch over the cores in threads (default: n >= 16).
         validate: Check state and command (cheap; turn off only in trusted inner loops).
 
     Returns:
@@ -243,10 +246,23 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
     rec_x = np.empty((n, m, lay.n_state))
     rec_aux = np.empty((n, m, lay.n_aux))
     rec_diag = np.empty((n, m, lay.n_diag))
+    workers = min(os.cpu_count() or 1, n)
     if parallel is None:
-        parallel = n >= 2
-    fn = _advance_parallel if parallel else _advance_serial
-    fn(model, sea, x, u, aux, tt, float(dt), int(n_steps), zb, rec_x, rec_aux, rec_diag, bool(record))
+        parallel = n >= 16
+    if not parallel or workers < 2:
+        _advance_serial(model, sea, x, u, aux, tt, float(dt), int(n_steps), zb, rec_x, rec_aux, rec_diag,
+                        bool(record))
+    else:
+        edges = np.linspace(0, n, workers + 1).astype(int)
+
+        def chunk(a: int, b: int) -> None:
+            _advance_serial(model, _slice_view(sea, a, b), x[a:b], u[a:b], aux[a:b], tt[a:b], float(dt),
+                            int(n_steps), zb[a:b], rec_x[a:b], rec_aux[a:b], rec_diag[a:b], bool(record))
+
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            futures = [pool.submit(chunk, int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]
+            for f in futures:
+                f.result()
     new = CoreState(x, aux)
     if record:
         return new, (rec_x, rec_aux, rec_diag)

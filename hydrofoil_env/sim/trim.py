@@ -39,6 +39,9 @@ from .state import CoreState, layout
 
 __all__ = ["TrimResult", "level_state", "linearise", "trim"]
 
+_LO = np.array([-1.0, -1.0, -1.0, -1.0, 0.0])
+_HI = np.array([1.0, 1.0, 1.0, 1.0, 1.0])
+
 
 @dataclass(frozen=True, slots=True, kw_only=True)
 class TrimResult:
@@ -105,7 +108,7 @@ def _no_lag(model: CraftModel) -> CraftModel:
 def _with_lift(model: CraftModel, state: CoreState, command: np.ndarray, sea) -> CoreState:
     """Set the lift states to their quasi-steady targets (no-op physics when the lag is off)."""
     ns = model.strip.shape[0]
-    _, diag = evaluate(_no_lag(model), state, command, sea)
+    _, diag = evaluate(_no_lag(model), state, np.clip(command, _LO, _HI), sea)
     x = state.x.copy()
     x[0, I_LIFT:I_LIFT + ns] = diag[0, D_STRIP_H + ns:D_STRIP_H + 2 * ns]
     return CoreState(x, state.aux.copy())
@@ -153,7 +156,7 @@ def trim(model: CraftModel, *, speed: float | None = None, depth: float | None =
 
     def resid(v: np.ndarray) -> np.ndarray:
         st, cmd = build(v)
-        xd, _ = evaluate(model, st, np.clip(cmd, [-1, -1, -1, -1, 0], [1, 1, 1, 1, 1]), sea)
+        xd, _ = evaluate(model, st, np.clip(cmd, _LO, _HI), sea)
         return np.array([xd[0, IU] / g, xd[0, IW] / g, xd[0, IQ] * spacing / g])
 
     v = np.array([pitch if solve == "pitch" else 0.0, 0.0, 0.7])
