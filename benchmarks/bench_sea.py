@@ -6,8 +6,11 @@ sea at P = 25 points per craft and 4 RK4 stages per physics step ("craft step"),
 
 * ``contract``: :func:`hydrofoil_env.sea.kinematics.components_point` called point by point (the
   fixed kernel contract, what ``sea_at`` runs).
+* ``point_fast``: :func:`hydrofoil_env.sea.spectral.components_point_fast_row`, the vectorised
+  drop-in for the contract kernel, called point by point on row i of the (n, N) arrays (what an
+  inlined ``sea_sample`` in the craft derivative would call).
 * ``vectorised``: :func:`hydrofoil_env.sea.spectral.components_craft_into`, all points of a craft
-  per call, component loop vectorised (same contract, same numbers to ~1e-15).
+  per call (same contract, same numbers to ~1e-15).
 * ``vectorised_parallel``: the same over craft with numba ``prange`` (n = 4096 only).
 * ``vectorised_lines``: the same 25 points, with the two foils' strips (7 and 14 equally spaced
   points) evaluated by :func:`hydrofoil_env.sea.spectral.components_line_into` (phasor recurrence
@@ -45,6 +48,7 @@ from hydrofoil_env.sea.spectral import (  # noqa: E402
     SpectralSea,
     components_craft_into,
     components_line_into,
+    components_point_fast_row,
 )
 
 POINTS = 25
@@ -73,6 +77,22 @@ def _run_contract(amp, omega, kx, ky, phase, pts, n_steps, dt):
                 for p in range(n_pts):
                     z, vn, ve, vd = components_point(
                         amp[i], omega[i], kx[i], ky[i], phase[i], t, pts[i, p, 0], pts[i, p, 1], pts[i, p, 2]
+                    )
+                    acc += z + vn + ve + vd
+    return acc
+
+
+@njit(cache=True)
+def _run_point_fast(amp, omega, kx, ky, phase, pts, n_steps, dt):
+    n, n_pts = pts.shape[0], pts.shape[1]
+    acc = 0.0
+    for step in range(n_steps):
+        for stage in range(4):
+            t = _stage_time(step, stage, dt)
+            for i in range(n):
+                for p in range(n_pts):
+                    z, vn, ve, vd = components_point_fast_row(
+                        amp, omega, kx, ky, phase, i, t, pts[i, p, 0], pts[i, p, 1], pts[i, p, 2]
                     )
                     acc += z + vn + ve + vd
     return acc
@@ -135,6 +155,7 @@ def _run_lines(amp, omega, kx, ky, phase, pts, n_steps, dt):
 
 RUNNERS = {
     "contract": _run_contract,
+    "point_fast": _run_point_fast,
     "vectorised": _run_vectorised,
     "vectorised_parallel": _run_vectorised_parallel,
     "vectorised_lines": _run_lines,

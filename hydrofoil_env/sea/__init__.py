@@ -26,6 +26,8 @@ from .spectral import (
     components_craft_batch_parallel,
     components_craft_into,
     components_line_into,
+    components_point_fast,
+    components_point_fast_row,
     sea_points_into,
 )
 
@@ -50,6 +52,8 @@ __all__ = [
     "components_craft_into",
     "components_line_into",
     "components_point",
+    "components_point_fast",
+    "components_point_fast_row",
     "components_points",
     "components_view",
     "cumulative_energy",

@@ -29,13 +29,15 @@ Kernels. The field is exported unchanged to the craft core (mode 0 ``SeaView``, 
 :func:`~hydrofoil_env.sea.kinematics.components_point`). This module adds faster evaluations of
 *the same contract* (documented new functions; the contract kernel is untouched):
 
-* :func:`components_craft_into` / :func:`components_craft`: all P points of one craft at one time.
-  The per-component sin, cos and exp are computed branch-free (Cody-Waite reduction modulo pi/2
+* :func:`components_point_fast`: a drop-in for ``components_point`` (same signature and result),
+  and :func:`components_point_fast_row` on row i of the (n, N) arrays (no slicing). The
+  per-component sin, cos and exp are computed branch-free (Cody-Waite reduction modulo pi/2
   with the Cephes sin/cos polynomials; exp(-k d) by a degree-16 Taylor series of exp(-k d / 128)
-  and seven squarings), which lets LLVM vectorise the component loop (AVX2/AVX-512). Agreement
-  with the contract kernel: a few ulp of the phase argument (~1e-15 near the origin; the argument
-  itself carries ~1e-16 |arg| rounding in both kernels); exp(-k d) to 1e-13 relative for
-  k d <= 64, clamped at exp(-64) beyond (below 2e-28 of the surface value).
+  and seven squarings), which lets LLVM vectorise the component loop (AVX2/AVX-512): about 8x
+  the contract kernel. Agreement with it: a few ulp of the phase argument (~1e-15 near the
+  origin; the argument itself carries ~1e-16 |arg| rounding in both kernels); exp(-k d) to 1e-13
+  relative for k d <= 64, clamped at exp(-64) beyond (below 2e-28 of the surface value).
+* :func:`components_craft_into` / :func:`components_craft`: all P points of one craft at one time.
 * :func:`components_line_into`: a straight row of equally spaced points (foil strips) by phasor
   recurrence along the row, exact to rounding.
 * :func:`components_craft_batch` (serial) and :func:`components_craft_batch_parallel` (prange)
@@ -90,54 +92,110 @@ _E14 = 1.1470745597729725e-11
 _E15 = 7.647163731819816e-13
 _E16 = 4.779477332387385e-14
 
-# No 'reassoc' in the phasor pass: reassociation would break the Cody-Waite reduction.
-_FM_PHASOR = {"nsz", "arcp", "contract"}
+_FM_POINT = {"reassoc", "nsz", "arcp", "contract"}  # reassoc: lets the component sums vectorise
+_FM_PHASOR = {"nsz", "arcp", "contract"}  # no reductions in the phasor pass: keep the exact reduction
+
+
+@njit(inline="always")
+def _sincos(arg):
+    """(cos, sin) of ``arg`` [rad], branch-free: Cody-Waite reduction mod pi/2, Cephes polynomials."""
+    q = np.rint(arg * _TWO_OVER_PI)
+    r = ((arg - q * _PIO2_1) - q * _PIO2_2) - q * _PIO2_3
+    h = np.floor(q * 0.5)
+    swap = q - 2.0 * h  # 1 for odd quadrants
+    sign = 1.0 - 2.0 * (h - 2.0 * np.floor(h * 0.5))  # -1 for quadrants 2, 3
+    r2 = r * r
+    sr = r + r * r2 * (((((_S0 * r2 + _S1) * r2 + _S2) * r2 + _S3) * r2 + _S4) * r2 + _S5)
+    cr = 1.0 - 0.5 * r2 + r2 * r2 * (((((_C0 * r2 + _C1) * r2 + _C2) * r2 + _C3) * r2 + _C4) * r2 + _C5)
+    return sign * (cr - swap * (cr + sr)), sign * (sr + swap * (cr - sr))
+
+
+@njit(inline="always")
+def _exp_small(x):
+    """exp(x) for -64 <= x <= 64 (x is clamped below at -64): Taylor of exp(x / 128), 7 squarings."""
+    x = x if x > _EXP_FLOOR else _EXP_FLOOR
+    u = x * (1.0 / 128.0)
+    p = _E16
+    p = p * u + _E15
+    p = p * u + _E14
+    p = p * u + _E13
+    p = p * u + _E12
+    p = p * u + _E11
+    p = p * u + _E10
+    p = p * u + _E9
+    p = p * u + _E8
+    p = p * u + _E7
+    p = p * u + _E6
+    p = p * u + _E5
+    p = p * u + _E4
+    p = p * u + _E3
+    p = p * u + _E2
+    p = p * u + _E1
+    p = p * u + _E0
+    p = p * p
+    p = p * p
+    p = p * p
+    p = p * p
+    p = p * p
+    p = p * p
+    return p * p
+
+
+@njit(cache=True, fastmath=_FM_POINT, nogil=True)
+def components_point_fast(amp, omega, kx, ky, phase, t, x, y, z):
+    """Drop-in, vectorised :func:`~hydrofoil_env.sea.kinematics.components_point` (same signature).
+
+    Same contract: (N,) component arrays [m, rad/s, rad/m, rad/m, rad], time t [s], NED point
+    (x, y, z) [m]; returns (zeta, v_n, v_e, v_d) [m, m/s]. Components with omega = 0 contribute
+    nothing (the contract kernel needs amp = 0 there).
+    """
+    depth = z if z > 0.0 else 0.0
+    zs = 0.0
+    vn = 0.0
+    ve = 0.0
+    vd = 0.0
+    for j in range(amp.shape[0]):
+        w = omega[j]
+        k = w * w * _INV_G
+        c, sn = _sincos(kx[j] * x + ky[j] * y - w * t + phase[j])
+        vel = amp[j] * w * _exp_small(-k * depth)
+        uh = vel * c * (1.0 / k if k > 0.0 else 0.0)
+        zs += amp[j] * c
+        vn += uh * kx[j]
+        ve += uh * ky[j]
+        vd -= vel * sn
+    return zs, vn, ve, vd
+
+
+@njit(cache=True, fastmath=_FM_POINT, nogil=True)
+def components_point_fast_row(amp, omega, kx, ky, phase, i, t, x, y, z):
+    """:func:`components_point_fast` on row ``i`` of (n, N) component arrays (no slicing)."""
+    depth = z if z > 0.0 else 0.0
+    zs = 0.0
+    vn = 0.0
+    ve = 0.0
+    vd = 0.0
+    for j in range(amp.shape[1]):
+        w = omega[i, j]
+        k = w * w * _INV_G
+        c, sn = _sincos(kx[i, j] * x + ky[i, j] * y - w * t + phase[i, j])
+        vel = amp[i, j] * w * _exp_small(-k * depth)
+        uh = vel * c * (1.0 / k if k > 0.0 else 0.0)
+        zs += amp[i, j] * c
+        vn += uh * kx[i, j]
+        ve += uh * ky[i, j]
+        vd -= vel * sn
+    return zs, vn, ve, vd
 
 
 @njit(cache=True, fastmath=_FM_PHASOR, nogil=True)
 def _phasor_pass(kx, ky, omega, phase, k, t, x, y, depth, cbuf, sbuf, ebuf):
     """cos, sin of kx x + ky y - omega t + phase and exp(-k depth) per component (vectorisable)."""
     for j in range(kx.shape[0]):
-        arg = kx[j] * x + ky[j] * y - omega[j] * t + phase[j]
-        q = np.rint(arg * _TWO_OVER_PI)
-        r = ((arg - q * _PIO2_1) - q * _PIO2_2) - q * _PIO2_3
-        h = np.floor(q * 0.5)
-        swap = q - 2.0 * h  # 1 for odd quadrants
-        sign = 1.0 - 2.0 * (h - 2.0 * np.floor(h * 0.5))  # -1 for quadrants 2, 3
-        r2 = r * r
-        sr = r + r * r2 * (((((_S0 * r2 + _S1) * r2 + _S2) * r2 + _S3) * r2 + _S4) * r2 + _S5)
-        cr = 1.0 - 0.5 * r2 + r2 * r2 * (((((_C0 * r2 + _C1) * r2 + _C2) * r2 + _C3) * r2 + _C4) * r2 + _C5)
-        cbuf[j] = sign * (cr - swap * (cr + sr))
-        sbuf[j] = sign * (sr + swap * (cr - sr))
-        e = -k[j] * depth
-        e = e if e > _EXP_FLOOR else _EXP_FLOOR
-        u = e * (1.0 / 128.0)
-        # Taylor series of exp(u), |u| <= 1/2, degree 16 (truncation < 1e-19), Horner form
-        p = _E16
-        p = p * u + _E15
-        p = p * u + _E14
-        p = p * u + _E13
-        p = p * u + _E12
-        p = p * u + _E11
-        p = p * u + _E10
-        p = p * u + _E9
-        p = p * u + _E8
-        p = p * u + _E7
-        p = p * u + _E6
-        p = p * u + _E5
-        p = p * u + _E4
-        p = p * u + _E3
-        p = p * u + _E2
-        p = p * u + _E1
-        p = p * u + _E0
-        p = p * p  # seven squarings: exp(128 u)
-        p = p * p
-        p = p * p
-        p = p * p
-        p = p * p
-        p = p * p
-        p = p * p
-        ebuf[j] = p
+        c, sn = _sincos(kx[j] * x + ky[j] * y - omega[j] * t + phase[j])
+        cbuf[j] = c
+        sbuf[j] = sn
+        ebuf[j] = _exp_small(-k[j] * depth)
 
 
 @njit(cache=True, nogil=True)
@@ -158,13 +216,9 @@ def _prepare(amp, omega, kx, ky):
     return k, aw, ux, uy
 
 
-@njit(cache=True, fastmath=True, nogil=True)
+@njit(cache=True, nogil=True)
 def components_craft_into(amp, omega, kx, ky, phase, t, pts, zeta_out, vel_out):
-    """:func:`components_point` for all P points of one craft at one time, into preallocated outputs.
-
-    Same contract and conventions as the kernel in :mod:`hydrofoil_env.sea.kinematics` (Airy
-    components zeta_j = a cos(kx x + ky y - omega t + eps), NED points, z down, depth max(z, 0)),
-    vectorised over components. Components with omega = 0 must have amp = 0.
+    """:func:`components_point_fast` for all P points of one craft at one time, into outputs.
 
     Args:
         amp, omega, kx, ky, phase: (N,) component arrays [m, rad/s, rad/m, rad/m, rad].
@@ -173,27 +227,9 @@ def components_craft_into(amp, omega, kx, ky, phase, t, pts, zeta_out, vel_out):
         zeta_out: (P,) output elevation (up) [m].
         vel_out: (P, 3) output NED orbital velocity [m/s].
     """
-    n_comp = amp.shape[0]
-    k, aw, ux, uy = _prepare(amp, omega, kx, ky)
-    cb = np.empty(n_comp)
-    sb = np.empty(n_comp)
-    eb = np.empty(n_comp)
     for p in range(pts.shape[0]):
-        z = pts[p, 2]
-        depth = z if z > 0.0 else 0.0
-        _phasor_pass(kx, ky, omega, phase, k, t, pts[p, 0], pts[p, 1], depth, cb, sb, eb)
-        zs = 0.0
-        vn = 0.0
-        ve = 0.0
-        vd = 0.0
-        for j in range(n_comp):
-            zs += amp[j] * cb[j]
-            vel = aw[j] * eb[j]
-            uh = vel * cb[j]
-            vn += uh * ux[j]
-            ve += uh * uy[j]
-            vd -= vel * sb[j]
-        zeta_out[p] = zs
+        z, vn, ve, vd = components_point_fast(amp, omega, kx, ky, phase, t, pts[p, 0], pts[p, 1], pts[p, 2])
+        zeta_out[p] = z
         vel_out[p, 0] = vn
         vel_out[p, 1] = ve
         vel_out[p, 2] = vd
@@ -551,5 +587,7 @@ __all__ = [
     "components_craft_batch_parallel",
     "components_craft_into",
     "components_line_into",
+    "components_point_fast",
+    "components_point_fast_row",
     "sea_points_into",
 ]

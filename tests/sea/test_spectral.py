@@ -20,6 +20,9 @@ from hydrofoil_env.sea import (
     components_craft_batch,
     components_craft_batch_parallel,
     components_line_into,
+    components_point,
+    components_point_fast,
+    components_point_fast_row,
     components_points,
     make_spectrum,
     resolve_spectrum,
@@ -229,6 +232,26 @@ def test_fast_kernel_matches_contract_kernel(upper4, spread, t):
     z1, v1 = components_craft(sea.amp[1], sea.omega[1], sea.kx[1], sea.ky[1], sea.phase[1], t, pts[1])
     np.testing.assert_allclose(z1, z_b[1], rtol=0.0, atol=1e-14)
     np.testing.assert_allclose(v1, v_b[1], rtol=0.0, atol=1e-14)
+
+
+@pytest.mark.parametrize("spread, t", [(30.0, 3.7), (2000.0, 600.0)])
+def test_point_fast_is_a_drop_in_for_the_contract_kernel(upper4, spread, t):
+    rng = np.random.default_rng(16)
+    sea = SpectralSea(upper4, heading=-0.6, rng=rng, n=3, spreading_s=2.0)
+    arrays = [np.array(a) for a in (sea.amp, sea.omega, sea.kx, sea.ky, sea.phase)]
+    pts = _random_points(rng, 3, 20, spread)
+    atol = 1e-13 * (1.0 + np.max(sea.omega**2 / G) * spread + np.max(sea.omega) * t)
+    for i in range(3):
+        for p in range(20):
+            x, y, z = pts[i, p]
+            ref = components_point(*(a[i] for a in arrays), t, x, y, z)
+            fast = components_point_fast(*(a[i] for a in arrays), t, x, y, z)
+            row = components_point_fast_row(*arrays, i, t, x, y, z)
+            np.testing.assert_allclose(fast, ref, rtol=0.0, atol=atol)
+            np.testing.assert_allclose(row, fast, rtol=0.0, atol=1e-14)
+    # omega = 0 components (amp 0) contribute nothing instead of NaN
+    zero = np.zeros(3)
+    assert components_point_fast(zero, zero, zero, zero, zero, 1.0, 2.0, 3.0, 1.0) == (0.0, 0.0, 0.0, 0.0)
 
 
 def test_fast_kernel_depth_factor_exact(upper4):
