@@ -1,0 +1,394 @@
+"""The paper's automatic control system (ACS) as a pure control law, batched over n craft.
+
+Structure (paper, "Computer Model" and Fig 3 text; ``reference/physics.md`` 1.2-1.3):
+
+* **Height hold** from the bow height sensor, blended with the CG vertical accelerometer in a
+  second-order complementary filter (crossover ``omega_c``): below the crossover the estimate
+  follows the sensor (the craft *contours* long waves), above it the doubly integrated
+  acceleration (the craft *platforms* through short ones). The bow reading is referred to the CG
+  with the vertical gyro's pitch and roll, so a pitch change is not mistaken for a height change.
+* **Heave and pitch** are commanded as a vertical acceleration and a pitch acceleration
+  (proportional + rate + integral on height, proportional + rate + integral on pitch) and
+  *allocated* to the symmetric forward flaps and the aft flap by inverting the 2 x 2 flap-power
+  matrix of the linearised craft (:mod:`hydrofoil_env.control.allocation`), so the heave loop
+  does not pitch the craft and the pitch loop does not heave it.
+* **Roll** by differential forward flaps (port +, starboard -) on the roll error and roll rate.
+* **Coordinated (banked) turns**: bank command ``phi_c = atan(U r_c / g)`` from the helm's
+  yaw-rate command and the measured speed (zero lateral acceleration in a steady turn).
+* **Helm to rudder with yaw-rate feedback**: ``delta_r = K_r (r_c - r) + K_ri int(r_c - r)``
+  (the paper's fix for beam-to-quartering headings).
+* **Speed hold** by throttle (PI).
+
+Everything is an explicit function of ``(params, state, inputs)``: no module state, inputs are
+never mutated, and every output is a new array. All arithmetic is NumPy over a leading batch axis
+``n``. Integrators use conditional integration (anti-windup): an integrator does not move in the
+direction that would push an already saturated output further into its limit, and each is
+clamped to a stated authority. Commands are clipped to the servo position limits (the servo
+model adds the rate limit and the lag).
+
+Timing contract: the law is a sampled-data controller run at a fixed period ``dt`` (0.05 s =
+20 Hz, the environment's default agent rate). ``hydrofoil-eval --controller acs`` calls it
+through ``simulate(..., command=callable, control_dt=0.05)``; the environment's residual mode
+with a zero action calls the same two functions at the same instants with the same measured
+sensors, so it reproduces that run exactly.
+
+State layout (``NS_ACS`` columns per craft, see the ``K_*`` constants): the trim command (5),
+an "initialised" flag, the height estimate [m] and its rate [m/s] (CG above the surface under
+the bow sensor), the integrals of height error [m s], pitch error [rad s], yaw-rate error [rad]
+and speed error [m], and the last command (5).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields, replace
+
+import numpy as np
+
+from ..constants import DEG, G
+from ..validation import check_choice, check_range
+from .allocation import FLAP_POWER_REF70, allocation_matrix
+
+__all__ = [
+    "NS_ACS",
+    "TUNINGS",
+    "AcsParams",
+    "acs_command",
+    "acs_params",
+    "acs_reset",
+    "bank_command",
+]
+
+# sensor columns (hydrofoil_env.craft.layout.SENSOR_NAMES order; repeated here so control/ does
+# not import the craft kernels; a test pins them to SENSOR_NAMES)
+M_PHI, M_THETA, M_P, M_Q, M_R, M_AZ_CG, M_AZ_STEER, M_AZ_FWD, M_AZ_AFT, M_BOW, M_SPEED = range(11)
+N_MEASURED = 11
+# command columns
+C_PORT, C_STBD, C_SINGLE, C_RUDDER, C_THROTTLE = range(5)
+# controller-state columns
+K_TRIM = 0  # 5 columns: trim command
+K_INIT = 5  # 1.0 once the filter has been initialised from a measurement
+K_H = 6  # height estimate [m]
+K_HDOT = 7  # height-rate estimate [m/s] (+ = up)
+K_IH = 8  # integral of height error [m s]
+K_ITH = 9  # integral of pitch error [rad s]
+K_IR = 10  # integral of yaw-rate error [rad]
+K_IU = 11  # integral of speed error [m]
+K_LAST = 12  # 5 columns: last command
+NS_ACS = 17
+"""Number of controller-state columns per craft."""
+
+TUNINGS = ("default", "paper")
+"""Named gain sets of :func:`acs_params`."""
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class AcsParams:
+    """Gains, filter constants and limits of the ACS (SI; how each was chosen is in :func:`acs_params`).
+
+    Attributes:
+        tuning: Name of the gain set (``"default"`` or ``"paper"``).
+        omega_c: Complementary-filter crossover [rad/s]: the height estimate follows the bow sensor
+            below it (contouring) and the integrated accelerometer above it (platforming).
+        zeta_c: Complementary-filter damping [-].
+        k_h: Height-error gain of the heave-acceleration command [1/s^2].
+        k_hdot: Height-rate gain of the heave-acceleration command [1/s].
+        k_hi: Height-error integral gain [1/s^3].
+        k_theta: Pitch-error gain of the pitch-acceleration command [1/s^2].
+        k_q: Pitch-rate gain of the pitch-acceleration command [1/s].
+        k_thetai: Pitch-error integral gain [1/s^3].
+        k_phi: Roll-error gain of the differential flap [rad/rad].
+        k_p: Roll-rate gain of the differential flap [rad/(rad/s)].
+        k_r: Yaw-rate-error gain of the rudder [rad/(rad/s)].
+        k_ri: Yaw-rate-error integral gain of the rudder [rad/rad].
+        k_u: Speed-error gain of the throttle [1/(m/s)].
+        k_ui: Speed-error integral gain of the throttle [1/m].
+        alloc: (2, 2) allocation matrix: [symmetric forward flap, aft flap] [rad] =
+            alloc @ [heave acceleration up [m/s^2], pitch acceleration [rad/s^2]].
+        theta_c: Pitch setpoint [rad] (trim pitch of the design trim).
+        sensor_x: Bow height sensor position forward of the CG [m].
+        sensor_y: Bow height sensor position starboard of the CG [m].
+        sensor_z: Bow height sensor position below the CG [m].
+        flap_limit: Flap position limit [rad].
+        rudder_limit: Rudder position limit [rad].
+        bank_limit: Largest bank command [rad].
+        ih_limit: Height-integral authority (clamp on k_hi * integral) [m/s^2].
+        ith_limit: Pitch-integral authority (clamp on k_thetai * integral) [rad/s^2].
+        ir_limit: Rudder-integral authority (clamp on k_ri * integral) [rad].
+        iu_limit: Throttle-integral authority (clamp on k_ui * integral) [-].
+    """
+
+    tuning: str = "default"
+    omega_c: float = 1.0
+    zeta_c: float = 0.9
+    k_h: float = 4.0
+    k_hdot: float = 1.5
+    k_hi: float = 0.8
+    k_theta: float = 16.0
+    k_q: float = 2.0
+    k_thetai: float = 2.0
+    k_phi: float = 1.5
+    k_p: float = 0.2
+    k_r: float = 1.5
+    k_ri: float = 1.0
+    k_u: float = 0.6
+    k_ui: float = 0.1
+    alloc: tuple[tuple[float, float], tuple[float, float]] = ((0.0, 0.0), (0.0, 0.0))
+    theta_c: float = 0.0
+    sensor_x: float = 10.0
+    sensor_y: float = 0.0
+    sensor_z: float = 0.0
+    flap_limit: float = 15.0 * DEG
+    rudder_limit: float = 10.0 * DEG
+    bank_limit: float = 30.0 * DEG
+    ih_limit: float = 3.0
+    ith_limit: float = 2.0
+    ir_limit: float = 8.0 * DEG
+    iu_limit: float = 0.5
+
+    def __post_init__(self) -> None:
+        check_choice("AcsParams.tuning", self.tuning, TUNINGS)
+        for f in fields(self):
+            if f.name in ("tuning", "alloc", "theta_c", "sensor_x", "sensor_y", "sensor_z"):
+                continue
+            lo_open = f.name in ("omega_c", "zeta_c", "flap_limit", "rudder_limit", "bank_limit")
+            check_range(f"AcsParams.{f.name}", getattr(self, f.name), 0.0, 1e4, lo_open=lo_open)
+        check_range("AcsParams.theta_c", self.theta_c, -0.3, 0.3, unit="rad")
+        check_range("AcsParams.bank_limit", self.bank_limit, 0.0, 60 * DEG, lo_open=True, unit="rad")
+        for name in ("sensor_x", "sensor_y", "sensor_z"):
+            check_range(f"AcsParams.{name}", getattr(self, name), -100.0, 100.0, unit="m")
+        a = np.asarray(self.alloc, dtype=float)
+        if a.shape != (2, 2) or not np.isfinite(a).all():
+            raise ValueError(f"AcsParams.alloc must be a finite 2 x 2 matrix, got {self.alloc!r}")
+
+
+# Gain sets. How they were chosen: see acs_params() and hydrofoil_env/control/design.py, which
+# recomputes the closed-loop poles on the linearised REF-70 (tests/control/test_design.py).
+_GAINS: dict[str, dict[str, float]] = {
+    "default": dict(omega_c=1.0, zeta_c=0.9, k_h=4.0, k_hdot=1.5, k_hi=0.8, k_theta=16.0, k_q=2.0, k_thetai=2.0),
+    "paper": dict(omega_c=1.0, zeta_c=0.9, k_h=4.0, k_hdot=1.5, k_hi=0.8, k_theta=4.0, k_q=0.0, k_thetai=0.5),
+}
+
+
+def acs_params(model_or_params: object = None, *, tuning: str = "default") -> AcsParams:
+    """ACS parameters for a craft.
+
+    Geometry and limits (bow sensor position, flap and rudder position limits, the flap-power
+    matrix for the allocation) are read from the craft; the gains come from the named tuning.
+
+    Args:
+        model_or_params: A :class:`~hydrofoil_env.craft.params.CraftParams`, a
+            :class:`~hydrofoil_env.craft.model.CraftModel`, or ``None`` for REF-70.
+        tuning: ``"default"`` (well-damped pitch loop) or ``"paper"`` (softer pitch loop).
+
+    Returns:
+        The parameters.
+
+    Raises:
+        ValueError: for an unknown tuning or an unsupported craft object.
+    """
+    check_choice("tuning", tuning, TUNINGS)
+    sensor = (10.0, 0.0, 0.0)
+    flap_lim = 15.0 * DEG
+    rud_lim = 10.0 * DEG
+    power = FLAP_POWER_REF70
+    if model_or_params is not None:
+        if hasattr(model_or_params, "sensors") and hasattr(model_or_params, "servos"):  # CraftParams
+            sensor = tuple(float(v) for v in model_or_params.sensors.bow_sensor)
+            flap_lim = float(min(s.position_limit for s in model_or_params.servos[:3]))
+            rud_lim = float(model_or_params.servos[3].position_limit)
+        elif hasattr(model_or_params, "sens") and hasattr(model_or_params, "servo"):  # CraftModel
+            sensor = tuple(float(v) for v in np.asarray(model_or_params.sens)[0])
+            servo = np.asarray(model_or_params.servo)
+            flap_lim = float(servo[:3, 2].min())
+            rud_lim = float(servo[3, 2])
+        else:
+            raise ValueError(f"model_or_params must be a CraftParams, a CraftModel or None, "
+                             f"got {type(model_or_params).__name__}")
+    alloc = allocation_matrix(power)
+    return AcsParams(tuning=tuning, alloc=tuple(map(tuple, alloc.tolist())), sensor_x=sensor[0],
+                     sensor_y=sensor[1], sensor_z=sensor[2], flap_limit=flap_lim, rudder_limit=rud_lim,
+                     **_GAINS[tuning])
+
+
+def with_gains(p: AcsParams, **gains: float) -> AcsParams:
+    """A copy of ``p`` with some gains replaced (validated)."""
+    return replace(p, **gains)
+
+
+def bank_command(speed: np.ndarray, yaw_rate_command: np.ndarray, limit: float = 60.0 * DEG) -> np.ndarray:
+    """Coordinated-turn bank angle phi_c = atan(U r_c / g) [rad], clipped to +-limit.
+
+    Args:
+        speed: (n,) speed [m/s].
+        yaw_rate_command: (n,) yaw-rate command [rad/s] (+ = turning to starboard).
+        limit: Largest |bank| [rad].
+
+    Returns:
+        (n,) bank command [rad] (+ = starboard down, into a starboard turn).
+    """
+    return np.clip(np.arctan(np.asarray(speed, dtype=float) * np.asarray(yaw_rate_command, dtype=float) / G),
+                   -limit, limit)
+
+
+def acs_reset(p: AcsParams, trim_command: np.ndarray) -> np.ndarray:
+    """Initial controller state from the trim command.
+
+    Args:
+        p: ACS parameters.
+        trim_command: (5,) or (n, 5) trim command [rad, rad, rad, rad, -].
+
+    Returns:
+        (n, NS_ACS) controller state (the height filter initialises itself on the first call of
+        :func:`acs_command`).
+    """
+    u = np.asarray(trim_command, dtype=float)
+    if u.ndim == 1:
+        u = u[None, :]
+    if u.ndim != 2 or u.shape[1] != 5:
+        raise ValueError(f"trim_command must have shape (5,) or (n, 5), got {np.shape(trim_command)}")
+    if not np.isfinite(u).all():
+        raise ValueError("trim_command must be finite")
+    s = np.zeros((u.shape[0], NS_ACS))
+    s[:, K_TRIM:K_TRIM + 5] = u
+    s[:, K_LAST:K_LAST + 5] = u
+    return s
+
+
+def _clamp_integral(i_new: np.ndarray, i_old: np.ndarray, gain: float, limit: float) -> np.ndarray:
+    if gain <= 0.0:
+        return np.zeros_like(i_new)
+    lim = limit / gain
+    return np.clip(i_new, -lim, lim)
+
+
+def acs_command(p: AcsParams, state: np.ndarray, measured: np.ndarray, setpoint: np.ndarray,
+                dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """One controller step for n craft.
+
+    Args:
+        p: ACS parameters.
+        state: (n, NS_ACS) controller state (from :func:`acs_reset` or the previous call).
+        measured: (n, 11) sensor readings in ``SENSOR_NAMES`` order [SI].
+        setpoint: (n, 3) or (3,): bow-height setpoint [m] (height of the bow sensor above the
+            surface at trim), yaw-rate (helm) command [rad/s], speed setpoint [m/s].
+        dt: Controller period [s].
+
+    Returns:
+        (command (n, 5) within the actuator limits [rad, rad, rad, rad, -], new state (n, NS_ACS)).
+
+    Raises:
+        ValueError: for shape mismatches or a non-positive ``dt``.
+    """
+    x = np.asarray(state, dtype=float)
+    y = np.asarray(measured, dtype=float)
+    sp = np.asarray(setpoint, dtype=float)
+    if x.ndim != 2 or x.shape[1] != NS_ACS:
+        raise ValueError(f"state must have shape (n, {NS_ACS}), got {np.shape(state)}")
+    n = x.shape[0]
+    if y.shape != (n, N_MEASURED):
+        raise ValueError(f"measured must have shape ({n}, {N_MEASURED}), got {np.shape(measured)}")
+    if sp.ndim == 1:
+        sp = sp[None, :]
+    if sp.shape[1] != 3 or sp.shape[0] not in (1, n):
+        raise ValueError(f"setpoint must have shape (3,) or ({n}, 3), got {np.shape(setpoint)}")
+    sp = np.broadcast_to(sp, (n, 3))
+    dt = check_range("dt", dt, 0.0, 1.0, lo_open=True, unit="s")
+
+    phi, theta = y[:, M_PHI], y[:, M_THETA]
+    p_rate, q_rate, r_rate = y[:, M_P], y[:, M_Q], y[:, M_R]
+    az = y[:, M_AZ_CG]
+    speed = y[:, M_SPEED]
+    trim_u = x[:, K_TRIM:K_TRIM + 5]
+
+    # --- height: bow reading referred to the CG, complementary filter with the CG accelerometer
+    ct, st = np.cos(theta), np.sin(theta)
+    cf, sf = np.cos(phi), np.sin(phi)
+    # NED z of the sensor = z_cg - x_s sin(theta) + y_s cos(theta) sin(phi) + z_s cos(theta) cos(phi)
+    lever = -p.sensor_x * st + p.sensor_y * ct * sf + p.sensor_z * ct * cf
+    h_meas = y[:, M_BOW] + lever  # CG height above the surface under the sensor [m]
+    lever_c = -p.sensor_x * math.sin(p.theta_c) + p.sensor_z * math.cos(p.theta_c)
+    h_set = sp[:, 0] + lever_c
+    init = x[:, K_INIT] > 0.5
+    h_prev = np.where(init, x[:, K_H], h_meas)
+    v_prev = np.where(init, x[:, K_HDOT], 0.0)
+    k1 = 2.0 * p.zeta_c * p.omega_c
+    k2 = p.omega_c * p.omega_c
+    # predict with the accelerometer, correct with the sensor (semi-implicit, stable for omega_c dt < 1)
+    v_pred = v_prev + dt * az
+    h_pred = h_prev + dt * 0.5 * (v_prev + v_pred)
+    e_f = h_meas - h_pred
+    h_hat = h_pred + dt * k1 * e_f
+    v_hat = v_pred + dt * k2 * e_f
+
+    # --- heave and pitch commands (accelerations), allocated to the flaps
+    e_h = h_set - h_hat
+    e_th = p.theta_c - theta
+    ih = x[:, K_IH]
+    ith = x[:, K_ITH]
+    a_cmd = p.k_h * e_h - p.k_hdot * v_hat + p.k_hi * ih
+    al_cmd = p.k_theta * e_th - p.k_q * q_rate + p.k_thetai * ith
+    alloc = np.asarray(p.alloc, dtype=float)
+    d_sym = alloc[0, 0] * a_cmd + alloc[0, 1] * al_cmd
+    d_aft = alloc[1, 0] * a_cmd + alloc[1, 1] * al_cmd
+
+    # --- roll with coordinated-turn bank command
+    r_c = sp[:, 1]
+    phi_c = bank_command(np.maximum(speed, 0.0), r_c, p.bank_limit)
+    d_diff = p.k_phi * (phi_c - phi) - p.k_p * p_rate
+
+    # --- yaw rate to rudder
+    e_r = r_c - r_rate
+    ir = x[:, K_IR]
+    d_rud = p.k_r * e_r + p.k_ri * ir
+
+    # --- speed by throttle
+    e_u = sp[:, 2] - speed
+    iu = x[:, K_IU]
+    thr = trim_u[:, C_THROTTLE] + p.k_u * e_u + p.k_ui * iu
+
+    raw = np.empty((n, 5))
+    raw[:, C_PORT] = trim_u[:, C_PORT] + d_sym + d_diff
+    raw[:, C_STBD] = trim_u[:, C_STBD] + d_sym - d_diff
+    raw[:, C_SINGLE] = trim_u[:, C_SINGLE] + d_aft
+    raw[:, C_RUDDER] = trim_u[:, C_RUDDER] + d_rud
+    raw[:, C_THROTTLE] = thr
+    lo = np.array([-p.flap_limit, -p.flap_limit, -p.flap_limit, -p.rudder_limit, 0.0])
+    hi = np.array([p.flap_limit, p.flap_limit, p.flap_limit, p.rudder_limit, 1.0])
+    cmd = np.clip(raw, lo, hi)
+
+    # --- anti-windup: conditional integration (freeze an integrator whose push would deepen a saturation)
+    sat_hi = raw > hi
+    sat_lo = raw < lo
+    # heave integral raises the symmetric flaps of both foils (alloc row signs)
+    s_f = np.sign(alloc[0, 0])
+    s_a = np.sign(alloc[1, 0])
+    push_f = s_f * np.sign(e_h)
+    push_a = s_a * np.sign(e_h)
+    blocked_h = (((push_f > 0) & (sat_hi[:, C_PORT] | sat_hi[:, C_STBD]))
+                 | ((push_f < 0) & (sat_lo[:, C_PORT] | sat_lo[:, C_STBD]))
+                 | ((push_a > 0) & sat_hi[:, C_SINGLE]) | ((push_a < 0) & sat_lo[:, C_SINGLE]))
+    ih_new = np.where(blocked_h, ih, ih + dt * e_h)
+    t_f = np.sign(alloc[0, 1])
+    t_a = np.sign(alloc[1, 1])
+    pf = t_f * np.sign(e_th)
+    pa = t_a * np.sign(e_th)
+    blocked_th = (((pf > 0) & (sat_hi[:, C_PORT] | sat_hi[:, C_STBD]))
+                  | ((pf < 0) & (sat_lo[:, C_PORT] | sat_lo[:, C_STBD]))
+                  | ((pa > 0) & sat_hi[:, C_SINGLE]) | ((pa < 0) & sat_lo[:, C_SINGLE]))
+    ith_new = np.where(blocked_th, ith, ith + dt * e_th)
+    blocked_r = ((e_r > 0) & sat_hi[:, C_RUDDER]) | ((e_r < 0) & sat_lo[:, C_RUDDER])
+    ir_new = np.where(blocked_r, ir, ir + dt * e_r)
+    blocked_u = ((e_u > 0) & sat_hi[:, C_THROTTLE]) | ((e_u < 0) & sat_lo[:, C_THROTTLE])
+    iu_new = np.where(blocked_u, iu, iu + dt * e_u)
+
+    new = x.copy()
+    new[:, K_INIT] = 1.0
+    new[:, K_H] = h_hat
+    new[:, K_HDOT] = v_hat
+    new[:, K_IH] = _clamp_integral(ih_new, ih, p.k_hi, p.ih_limit)
+    new[:, K_ITH] = _clamp_integral(ith_new, ith, p.k_thetai, p.ith_limit)
+    new[:, K_IR] = _clamp_integral(ir_new, ir, p.k_ri, p.ir_limit)
+    new[:, K_IU] = _clamp_integral(iu_new, iu, p.k_ui, p.iu_limit)
+    new[:, K_LAST:K_LAST + 5] = cmd
+    return cmd, new
