@@ -26,8 +26,12 @@ import math
 from numba import njit
 
 # Hough & Moran (1969) 2-D, h/c = 1 (physics.md 2.3): K vs Fn_h
-_HM_FN = (0.0, 1.0, 1.5, 2.0, 2.5, 4.0, 6.0, 8.0, 10.0, 25.0)
-_HM_K = (1.00, 0.72, 0.60, 0.62, 0.65, 0.76, 0.85, 0.90, 0.91, 0.92)
+#   Fn: 0, 1, 1.5, 2, 2.5, 4, 6, 8, 10, 25 -> K: 1.00, 0.72, 0.60, 0.62, 0.65, 0.76, 0.85, 0.90, 0.91, 0.92.
+# For Fn >= 2 we use the smooth fit K = 0.925 - 0.615 exp(-Fn / 2.85) (within 0.02 of every entry),
+# so the lift is smooth in speed where the craft flies (a piecewise-linear table would put kinks in
+# the dynamics and spoil RK4's order); below Fn = 2 the table is interpolated linearly.
+_HM_LOW_FN = (0.0, 1.0, 1.5, 2.0)
+_HM_LOW_K = (1.00, 0.72, 0.60, 0.925 - 0.615 * math.exp(-2.0 / 2.85))  # last = the fit at Fn = 2
 _K_INF_H1 = 17.0 / 18.0  # image factor at h/c = 1: the table's infinite-Froude reference
 
 
@@ -44,14 +48,16 @@ def smoothstep(s):
 @njit(inline="always")
 def froude_ratio(fn):
     """Hough & Moran finite-Froude lift ratio relative to the infinite-Froude image factor [-]."""
-    k = _HM_K[-1]
-    if fn <= _HM_FN[0]:
-        k = _HM_K[0]
+    if fn >= 2.0:
+        k = 0.925 - 0.615 * math.exp(-fn / 2.85)
+    elif fn <= 0.0:
+        k = 1.0
     else:
-        for j in range(1, len(_HM_FN)):
-            if fn <= _HM_FN[j]:
-                f = (fn - _HM_FN[j - 1]) / (_HM_FN[j] - _HM_FN[j - 1])
-                k = _HM_K[j - 1] + f * (_HM_K[j] - _HM_K[j - 1])
+        k = _HM_LOW_K[3]
+        for j in range(1, 4):
+            if fn <= _HM_LOW_FN[j]:
+                f = (fn - _HM_LOW_FN[j - 1]) / (_HM_LOW_FN[j] - _HM_LOW_FN[j - 1])
+                k = _HM_LOW_K[j - 1] + f * (_HM_LOW_K[j] - _HM_LOW_K[j - 1])
                 break
     r = k / _K_INF_H1
     return r if r < 1.0 else 1.0

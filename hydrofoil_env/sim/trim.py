@@ -170,7 +170,10 @@ def trim(model: CraftModel, *, speed: float | None = None, depth: float | None =
             dv = np.zeros(3)
             dv[j] = 1e-7
             jac[:, j] = (resid(v + dv) - resid(v - dv)) / 2e-7
-        dvn = np.linalg.solve(jac, -r)
+        try:
+            dvn = np.linalg.solve(jac, -r)
+        except np.linalg.LinAlgError:
+            break  # e.g. flaps saturated (clipped) at a speed too low to fly: reported below
         lam = 1.0
         while lam > 1e-3:
             vn = v + lam * dvn
