@@ -32,6 +32,7 @@ from hydrofoil_env.sea.spectra import (
     make_spectrum,
     neumann_m0,
     neumann_peak_omega,
+    neumann_wind_for_hs,
 )
 
 HEADINGS_DEG = list(range(0, 181, 15))
@@ -175,11 +176,13 @@ def test_presets_resolve(name, kind):
     # by Hs: the same sea
     by_hs = resolve_spectrum(kind, hs=hs_table, tp=spec.tp if kind in ("ittc", "jonswap") else None)
     assert by_hs == spec
+    # by wind: the Neumann wind of that Hs selects the same sea
+    wind = neumann_wind_for_hs(hs_table)
+    by_wind = resolve_spectrum(kind, wind_speed=wind, tp=spec.tp if kind in ("ittc", "jonswap") else None)
+    assert by_wind.hs == pytest.approx(spec.hs, rel=1e-12, abs=1e-12)
+    assert by_wind.tp == pytest.approx(spec.tp, rel=1e-12)
     if kind == "neumann":
-        # by wind: the Neumann sea of that wind is the same sea
-        by_wind = resolve_spectrum("neumann", wind_speed=spec.wind_speed)
-        assert by_wind.hs == pytest.approx(spec.hs, rel=1e-12, abs=1e-12)
-        assert by_wind.tp == pytest.approx(spec.tp, rel=1e-12)
+        assert by_wind.wind_speed == pytest.approx(spec.wind_speed, rel=1e-12, abs=1e-12)
 
 
 def test_upper_4_is_the_paper_sea():
