@@ -176,14 +176,18 @@ def craft_points(n: int, rng: np.random.Generator) -> np.ndarray:
 
 
 def measure(runner, arrays, pts, target_s: float) -> tuple[float, int]:
-    """Seconds per physics step (all craft), timed over enough steps to last about ``target_s``."""
+    """Seconds per physics step (all craft): the best of several timed windows of about ``target_s``.
+
+    The minimum over windows is reported, which is the least disturbed by other load on the machine.
+    """
     runner(*arrays, pts, 1, DT)  # compile / warm up
     t0 = time.perf_counter()
     runner(*arrays, pts, 1, DT)
     one = max(time.perf_counter() - t0, 1e-7)
     n_steps = max(1, int(target_s / one))
+    repeats = 9 if one * n_steps < 0.2 else 3
     best = math.inf
-    for _ in range(3):
+    for _ in range(repeats):
         t0 = time.perf_counter()
         runner(*arrays, pts, n_steps, DT)
         best = min(best, (time.perf_counter() - t0) / n_steps)
@@ -195,7 +199,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", type=Path, help="write the rows to this JSON file")
     parser.add_argument("--quick", action="store_true", help="shorter timings (CI smoke run)")
     args = parser.parse_args(argv)
-    target = 0.05 if args.quick else 0.3
+    target = 0.02 if args.quick else 0.1
 
     spec = resolve_spectrum("neumann", sea_state="upper-4")
     rows = []
