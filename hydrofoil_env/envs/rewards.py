@@ -1,0 +1,131 @@
+"""Reward terms of the Seakeeping environment, each returned in ``info`` (MuJoCo v5 style).
+
+physics.md section 4 recommends: minus the steering-station vertical acceleration (ride comfort
+first), minus foil broaching / ventilation events, minus hull contact (and terminate), minus the
+height error, minus actuator effort and rate. The reward per agent step is the sum of
+
+=================== ============================================================= =========
+term                formula (per agent step)                                      weight
+=================== ============================================================= =========
+reward_alive        ``+alive``                                                    1.0
+reward_comfort      ``-comfort * (a_z,steering / acc_scale)^2``                   1.0
+reward_height       ``-height * (h_bow - h_set)^2 / height_scale^2``              0.5
+reward_attitude     ``-attitude * ((phi/roll_scale)^2 + ((theta-theta0)/pitch_scale)^2)`` 0.1
+reward_ctrl         ``-ctrl * mean_j (delta_cmd,j / limit_j)^2``                  0.05
+reward_ctrl_rate    ``-ctrl_rate * mean_j ((delta_cmd,j - previous) / limit_j)^2`` 0.5
+reward_broach       ``-broach * (number of foils with a strip out of the water)`` 0.5
+reward_hull         ``-hull * (keel touching the water)``                         2.0
+reward_crash        ``-crash * (episode terminated this step)``                   50.0
+=================== ============================================================= =========
+
+with acc_scale = 2 m/s^2, height_scale = 0.5 m, roll_scale = 0.1 rad, pitch_scale = 0.05 rad
+(:class:`RewardWeights`). All physical inputs are the *clean* readings (no sensor noise): the
+reward measures the ride, not the sensors. At the paper's ride (1.08 m/s^2 rms) the comfort term
+is about -0.3 per step, so the alive bonus keeps a flying craft's reward positive and crashing
+never pays.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..validation import check_range
+
+__all__ = ["REWARD_TERMS", "RewardWeights", "make_weights", "reward_terms"]
+
+REWARD_TERMS = ("reward_alive", "reward_comfort", "reward_height", "reward_attitude", "reward_ctrl",
+                "reward_ctrl_rate", "reward_broach", "reward_hull", "reward_crash")
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class RewardWeights:
+    """Weights and normalising scales of the reward terms.
+
+    Attributes:
+        alive: Bonus per step while flying [-].
+        comfort: Weight of the squared steering-station vertical acceleration [-].
+        height: Weight of the squared bow-height error [-].
+        attitude: Weight of the squared roll and pitch (from trim) [-].
+        ctrl: Weight of the squared surface commands [-].
+        ctrl_rate: Weight of the squared command change per step [-].
+        broach: Penalty per broached foil per step [-].
+        hull: Penalty per step of hull contact [-].
+        crash: Penalty on the terminating step [-].
+        acc_scale: Acceleration scale [m/s^2].
+        height_scale: Height-error scale [m].
+        roll_scale: Roll scale [rad].
+        pitch_scale: Pitch scale [rad].
+    """
+
+    alive: float = 1.0
+    comfort: float = 1.0
+    height: float = 0.5
+    attitude: float = 0.1
+    ctrl: float = 0.05
+    ctrl_rate: float = 0.5
+    broach: float = 0.5
+    hull: float = 2.0
+    crash: float = 50.0
+    acc_scale: float = 2.0
+    height_scale: float = 0.5
+    roll_scale: float = 0.1
+    pitch_scale: float = 0.05
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            lo_open = f.name.endswith("_scale")
+            check_range(f"reward_weights[{f.name!r}]", getattr(self, f.name), 0.0, 1e6, lo_open=lo_open)
+
+
+def make_weights(weights: RewardWeights | dict | None) -> RewardWeights:
+    """A :class:`RewardWeights` from None (defaults), an instance, or a dict of overrides.
+
+    Raises:
+        ValueError: for an unknown key or a bad value (naming it).
+    """
+    if weights is None:
+        return RewardWeights()
+    if isinstance(weights, RewardWeights):
+        return weights
+    if not isinstance(weights, dict):
+        raise ValueError(f"reward_weights must be a dict or RewardWeights, got {type(weights).__name__}")
+    names = {f.name for f in dataclasses.fields(RewardWeights)}
+    bad = sorted(set(weights) - names)
+    if bad:
+        raise ValueError(f"reward_weights has unknown keys {bad}; allowed: {sorted(names)}")
+    return RewardWeights(**weights)
+
+
+def reward_terms(w: RewardWeights, *, az_steering: np.ndarray, height_error: np.ndarray, roll: np.ndarray,
+                 pitch_dev: np.ndarray, surfaces: np.ndarray, surfaces_prev: np.ndarray, limits: np.ndarray,
+                 n_broached: np.ndarray, hull_contact: np.ndarray, terminated: np.ndarray) -> dict[str, np.ndarray]:
+    """The reward terms of n craft (each (n,) float64); their sum is the reward.
+
+    Args:
+        w: Weights.
+        az_steering: (n,) vertical acceleration at the steering station [m/s^2].
+        height_error: (n,) bow height minus set-point [m].
+        roll: (n,) roll [rad].
+        pitch_dev: (n,) pitch minus trim pitch [rad].
+        surfaces: (n, 4) surface commands this step [rad].
+        surfaces_prev: (n, 4) surface commands of the previous step [rad].
+        limits: (4,) actuator position limits [rad].
+        n_broached: (n,) number of foils broached now.
+        hull_contact: (n,) hull contact now (bool).
+        terminated: (n,) the episode ends on a crash this step (bool).
+    """
+    n = az_steering.shape[0]
+    return {
+        "reward_alive": np.full(n, w.alive),
+        "reward_comfort": -w.comfort * (az_steering / w.acc_scale) ** 2,
+        "reward_height": -w.height * (height_error / w.height_scale) ** 2,
+        "reward_attitude": -w.attitude * ((roll / w.roll_scale) ** 2 + (pitch_dev / w.pitch_scale) ** 2),
+        "reward_ctrl": -w.ctrl * ((surfaces / limits) ** 2).mean(axis=1),
+        "reward_ctrl_rate": -w.ctrl_rate * (((surfaces - surfaces_prev) / limits) ** 2).mean(axis=1),
+        "reward_broach": -w.broach * n_broached.astype(float),
+        "reward_hull": -w.hull * hull_contact.astype(float),
+        "reward_crash": -w.crash * terminated.astype(float),
+    }
