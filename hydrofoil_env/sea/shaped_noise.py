@@ -23,20 +23,31 @@ Method here:
    takes its phase (the energy-weighted complex ratio, +-90 deg) and the incoherent magnitude
    sum_i r_i^2 c_i. The shaped-noise sea is then fully coherent (coherence 1) between zeta, u and
    w, where the real sea has less (only at the lowest encounter frequencies of following seas).
-3. Elevation filter G_h = C_h (sI - A)^-1 B: modal form, one 2x2 block per complex pole pair,
-   B = [0, 1] per block. Poles (log natural frequency, logistic damping: always stable) are fitted
-   with ``scipy.optimize.least_squares`` to the dB error of |G_h|^2 against S_e, weighted toward
-   the energetic band, by variable projection (for fixed poles C_h is the linear least-squares fit
-   to the minimum-phase square root of S_e from the real cepstrum), then polished jointly in C_h.
-   The paper used an "extremum-seeking" program for the same purpose. Initial poles are
-   log-spaced over the band (deterministic).
-4. Velocity filters share A and B (one noise input drives all outputs, which is what makes the
-   phase relations exact in the realised series): C_w, C_u are weighted complex linear least
-   squares fits to T_w = (+-j) R_w G_h and T_u = R_u G_h with R = sqrt(|W_e|^2 / S_e): what is
-   fitted is the relation to the *fitted* elevation filter, in magnitude and phase. A few extra
-   modal blocks (zero in C_h) give the velocity rows the freedom a quadrature relation needs
-   (a 90 deg phase shift of a flat magnitude over a decade is a phase-splitting network).
-   Each C row is finally scaled so that its stationary variance equals the target m0.
+3. Filters: y = C (sI - A)^-1 B n with one noise input n and three output rows
+   [zeta, u, w]; A is modal (one 2x2 block [[sigma, omega_d], [-omega_d, sigma]] per complex pole
+   pair, well conditioned), B = [0, 1] per block, poles parametrised by log natural frequency and
+   logistic damping in (0.02, 0.98), so every pole is stable whatever the optimiser does.
+   a. Elevation (the paper's "extremum-seeking" filter design, eq 15): ``n_pole_pairs`` pairs
+      fitted to S_e in dB, weighted toward the energetic band, with MINPACK Levenberg-Marquardt
+      (``least_squares(method="lm")``, analytic Jacobian) from three deterministic starts (poles
+      log-spaced over the 99 % band, one start with a pole at the spectral peak; C_h from the
+      linear least-squares fit to the minimum-phase square root of S_e by the real cepstrum).
+   b. Velocities: a few extra blocks (log-spaced over the velocity band; zero in C_h) give the
+      velocity rows room for a quadrature relation (a 90 deg shift of a smooth magnitude over a
+      decade is a phase-splitting network). C_u, C_w start from the linear least-squares fit to
+      T_u = R G_h and T_w = (+-j) R G_h, R = sqrt(|W_e|^2 / S_e), and then all poles and all three
+      rows are polished jointly on the elevation dB error plus the complex errors of the two
+      relations. What is fitted is the relation to the *fitted* G_h, magnitude and phase; G_h's own
+      phase is left free, which matters: a zero-phase ratio R(omega) is not causal, so a velocity
+      row fitted to a fixed minimum-phase G_h misses by 2-3 dB and 20-50 deg, while the joint fit
+      holds about 0.1 dB and 1 deg. Sharing A and B (one noise input) is what makes the phase
+      relations exact in the realised series.
+   c. Each row is finally scaled so that its stationary variance equals its target m0.
+4. Fit quality is reported in :class:`ShapedNoiseFit` (dB errors over the 90 % bands, phase
+   errors). Where the encounter spectrum has the following-sea fold (omega_e,max = g/(4 U |cos psi|)
+   inside the energetic band: slow craft in following or quartering seas) S_e has an integrable
+   singularity and a cliff that no low-order rational filter follows; expect errors of 1-3 dB
+   there and prefer the spectral sea.
 5. Noise: continuous white noise of intensity q = pi (E[n(t) n(t')] = q delta(t - t')), so that
    the output variance (q / pi) int_0^inf |G|^2 d omega equals int_0^inf S d omega = m0 with
    |G|^2 = one-sided S per rad/s (the paper's "1.0 ft^2/rad/sec" white level, eq 15). Exact
@@ -74,7 +85,7 @@ NOISE_INTENSITY = math.pi
 MIN_RELATIVE_CELERITY = 0.1
 """Refuse headings with |C + U cos psi| below this fraction of the wave celerity C (surf-riding)."""
 _FLOOR_DB = -40.0  # spectrum floor relative to the peak in the dB fit [dB]
-_N_FIT_BINS = 240  # log-spaced encounter-frequency bins of the fit grid
+_N_FIT_BINS = 160  # log-spaced encounter-frequency bins of the fit grid
 _N_EXTRA_PAIRS = 3  # extra modal blocks used only by the velocity rows
 
 
@@ -277,7 +288,10 @@ class ShapedNoiseFit:
         coherence: (K,) the real sea's squared w-zeta coherence (the filters have 1).
         error_db: (3, K) fitted |G|^2 over target [dB] on the grid.
         max_error_db: (3,) max |error| over ``band90`` (elevation, u; w over ``velocity_band90``) [dB].
-        phase_error_deg: (2,) max phase error of w vs zeta and u vs w over ``band90`` [deg].
+        phase_error_deg: (2,) max phase error of w vs zeta and u vs w over ``band90`` where the
+            real sea's squared coherence is >= 0.5 (elsewhere the phase is not defined) [deg].
+        min_coherence: Smallest squared w-zeta coherence of the real sea over ``band90`` [-]
+            (low values: both encounter branches share the band; the filters force 1).
         m0: (3,) target variances [m^2, m^2/s^2, m^2/s^2].
         k_c: Velocity-spectrum energy-centroid wavenumber for depth corrections [rad/m].
         depth: Depth s0 of the velocity rows [m].
@@ -303,6 +317,7 @@ class ShapedNoiseFit:
     error_db: np.ndarray
     max_error_db: np.ndarray
     phase_error_deg: np.ndarray
+    min_coherence: float
     m0: np.ndarray
     k_c: float
     depth: float
@@ -337,7 +352,7 @@ def _minimum_phase(omega: np.ndarray, power: np.ndarray, floor: float) -> np.nda
 
 def _unpack(theta: np.ndarray, p: int) -> tuple[np.ndarray, np.ndarray]:
     omega_n = np.exp(theta[:p])
-    zeta = 0.02 + 0.96 / (1.0 + np.exp(-theta[p : 2 * p]))  # (0.02, 0.98): stable complex pairs
+    zeta = 0.02 + 0.96 / (1.0 + np.exp(-np.clip(theta[p : 2 * p], -40.0, 40.0)))  # (0.02, 0.98): stable complex pairs
     return omega_n, zeta
 
 
@@ -362,89 +377,175 @@ def _linear_fit(V: np.ndarray, target: np.ndarray, weight: np.ndarray) -> np.nda
     return c / scale
 
 
+def _basis_derivs(omega_n: np.ndarray, zeta: np.ndarray, omega: np.ndarray):
+    """Basis (K, 2p) and its derivatives with respect to log(omega_n) and the damping parameter."""
+    s = 1j * omega[:, None]
+    g = (zeta - 0.02) / 0.96
+    root = np.sqrt(1.0 - zeta**2)
+    sig, wd = -zeta * omega_n, omega_n * root
+    q = s - sig
+    den = q**2 + wd**2
+    v1, v2 = wd / den, q / den
+    d1s, d1w = 2.0 * wd * q / den**2, 1.0 / den - 2.0 * wd**2 / den**2
+    d2s, d2w = -1.0 / den + 2.0 * q**2 / den**2, -2.0 * q * wd / den**2
+    dz = 0.96 * g * (1.0 - g)
+    sa, wa = sig, wd  # d sigma / d log omega_n, d omega_d / d log omega_n
+    sb, wb = -omega_n * dz, -omega_n * zeta / root * dz
+    K, p = omega.size, omega_n.size
+    V = np.empty((K, 2 * p), dtype=complex)
+    Da = np.empty_like(V)
+    Db = np.empty_like(V)
+    V[:, 0::2], V[:, 1::2] = v1, v2
+    Da[:, 0::2], Da[:, 1::2] = d1s * sa + d1w * wa, d2s * sa + d2w * wa
+    Db[:, 0::2], Db[:, 1::2] = d1s * sb + d1w * wb, d2s * sb + d2w * wb
+    return V, Da, Db
+
+
+def _joint_problem(om, S, weight_h, rows, Wv=None, sign=None, weight_v=None):
+    """Residual and Jacobian functions of x = [log omega_n (p), damping parameter (p), C (rows, 2p)].
+
+    Residuals: the dB error of |G_h|^2 against S (weighted), and for ``rows == 3`` the complex
+    errors of T_u against R G_h and of T_w against (+-j) R G_h relative to the target velocity
+    amplitude (scaled so that 1 dB is about 1). G_h's phase is free: only the *relations* are
+    prescribed, which a shared-pole realisation meets far better than a fit of the velocity rows
+    to a fixed (e.g. minimum-phase) G_h.
+    """
+    floor = S.max() * 10.0 ** (_FLOOR_DB / 10.0)
+    tdb = _db(S, floor)
+    fh = np.sqrt(weight_h) * (10.0 / math.log(10.0))
+    if rows == 3:
+        vfloor = Wv.max() * 10.0 ** (_FLOOR_DB / 10.0)
+        ratio = np.sqrt(Wv / np.maximum(S, floor * 1e-6))
+        fv = np.sqrt(weight_v) * (20.0 / math.log(10.0)) / (np.sqrt(Wv) + math.sqrt(vfloor))
+        jr = 1j * sign * ratio
+
+    def split(x):
+        p = (x.size) // (2 + 2 * rows)
+        wn, z = _unpack(x[: 2 * p], p)
+        return p, wn, z, x[2 * p :].reshape(rows, 2 * p)
+
+    def resid(x):
+        p, wn, z, c = split(x)
+        r = _basis(wn, z, om) @ c.T
+        gh = r[:, 0]
+        out = [fh * np.log(np.abs(gh) ** 2 + floor) - np.sqrt(weight_h) * tdb]
+        if rows == 3:
+            eu = fv * (r[:, 1] - ratio * gh)
+            ew = fv * (r[:, 2] - jr * gh)
+            out += [eu.real, eu.imag, ew.real, ew.imag]
+        return np.concatenate(out)
+
+    def jac(x):
+        p, wn, z, c = split(x)
+        V, Da, Db = _basis_derivs(wn, z, om)
+        K, d = om.size, 2 * p
+        r = V @ c.T
+        gh = r[:, 0]
+        # d r_row / d (a_i, b_i): (K, rows, p)
+        Ra = (Da[:, None, :] * c[None, :, :]).reshape(K, rows, p, 2).sum(-1)
+        Rb = (Db[:, None, :] * c[None, :, :]).reshape(K, rows, p, 2).sum(-1)
+
+        def block(dr_a, dr_b, dr_c):
+            return np.concatenate((dr_a, dr_b, dr_c), axis=1)
+
+        zero = np.zeros((K, d), dtype=complex)
+        g = 2.0 * fh / (np.abs(gh) ** 2 + floor)
+        cg = np.conj(gh)[:, None]
+        cols_h = [V] + [zero] * (rows - 1)
+        Jh = g[:, None] * np.real(cg * block(Ra[:, 0], Rb[:, 0], np.concatenate(cols_h, axis=1)))
+        out = [Jh]
+        if rows == 3:
+            rr = ratio[:, None]
+            Ju = fv[:, None] * block(Ra[:, 1] - rr * Ra[:, 0], Rb[:, 1] - rr * Rb[:, 0],
+                                     np.concatenate((-rr * V, V, zero), axis=1))
+            jj = jr[:, None]
+            Jw = fv[:, None] * block(Ra[:, 2] - jj * Ra[:, 0], Rb[:, 2] - jj * Rb[:, 0],
+                                     np.concatenate((-jj * V, zero, V), axis=1))
+            out += [Ju.real, Ju.imag, Jw.real, Jw.imag]
+        return np.concatenate(out, axis=0)
+
+    return resid, jac
+
+
+def _least_squares(resid, jac, x0: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+                   max_nfev: int) -> tuple[np.ndarray, float]:
+    """MINPACK Levenberg-Marquardt (``least_squares(method="lm")``) with soft bounds on the first ``lo.size``.
+
+    The pole parameters are unconstrained by construction (log natural frequency, logistic
+    damping: every pole stays stable); a linear penalty outside [lo, hi] only keeps the natural
+    frequencies near the band. MINPACK's QR iterations are compiled and need no threaded BLAS,
+    which keeps the fit fast on a loaded machine (the SVD-based 'trf' was 10x slower there).
+
+    Returns:
+        The solution and its cost 0.5 ||r||^2 (without the penalty).
+    """
+    n = lo.size
+    w = 10.0
+
+    def r_pen(x):
+        y = x[:n]
+        return np.concatenate((resid(x), w * (np.maximum(y - hi, 0.0) + np.maximum(lo - y, 0.0))))
+
+    def j_pen(x):
+        y = x[:n]
+        P = np.zeros((n, x.size))
+        P[np.arange(n), np.arange(n)] = w * ((y > hi).astype(float) - (y < lo).astype(float))
+        return np.vstack((jac(x), P))
+
+    res = optimize.least_squares(r_pen, x0, jac=j_pen, method="lm", x_scale="jac", max_nfev=max_nfev)
+    r = resid(res.x)
+    return res.x, 0.5 * float(r @ r)
+
+
+def _pole_bounds(p: int, rows: int, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
+    d = 2 * p
+    lb = np.concatenate((np.full(p, math.log(lo)), np.full(p, -8.0), np.full(rows * d, -np.inf)))
+    ub = np.concatenate((np.full(p, math.log(hi)), np.full(p, 8.0), np.full(rows * d, np.inf)))
+    return lb, ub
+
+
 def _fit_elevation(omega: np.ndarray, S: np.ndarray, weight: np.ndarray, band: tuple[float, float],
                    p: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Fit |G_h(j omega)|^2 to S in dB: variable projection on the poles, then a joint polish."""
+    """Fit |G_h(j omega)|^2 to S in dB (poles and C_h), from a few deterministic starts.
+
+    Each start: poles log-spaced over the band (one moved to the spectral peak), C_h the weighted
+    linear least-squares fit to the minimum-phase square root of S (real cepstrum), then
+    ``least_squares`` on all parameters with an analytic Jacobian. The best fit is kept.
+    """
     floor = S.max() * 10.0 ** (_FLOOR_DB / 10.0)
-    target_db = _db(S, floor)
     T = _minimum_phase(omega, S, floor)
-    sw = np.sqrt(weight)
-    rel = sw / np.maximum(np.abs(T), 1e-300)  # relative complex error, energy-weighted
-
-    def c_for(omega_n: np.ndarray, zeta: np.ndarray) -> np.ndarray:
-        return _linear_fit(_basis(omega_n, zeta, omega), T, rel)
-
-    def resid_poles(theta: np.ndarray) -> np.ndarray:
-        wn, z = _unpack(theta, p)
-        c = c_for(wn, z)
-        g = _basis(wn, z, omega) @ c
-        return sw * (_db(np.abs(g) ** 2, floor) - target_db)
-
+    rel = np.sqrt(weight) / np.maximum(np.abs(T), 1e-300)
+    resid, jac = _joint_problem(omega, S, weight, 1)
     lo, hi = band
-    theta0 = np.concatenate((np.log(np.geomspace(lo, hi, p + 2)[1:-1]), np.full(p, _logit_zeta(0.4))))
-    lb = np.concatenate((np.full(p, math.log(lo / 4.0)), np.full(p, -8.0)))
-    ub = np.concatenate((np.full(p, math.log(hi * 2.0)), np.full(p, 8.0)))
-    res = optimize.least_squares(resid_poles, theta0, bounds=(lb, ub), method="trf", max_nfev=400)
-    wn, z = _unpack(res.x, p)
-    c0 = c_for(wn, z)
-
-    def resid_all(x: np.ndarray) -> np.ndarray:
-        wn_, z_ = _unpack(x[: 2 * p], p)
-        g = _basis(wn_, z_, omega) @ x[2 * p :]
-        return sw * (_db(np.abs(g) ** 2, floor) - target_db)
-
-    lb2 = np.concatenate((lb, np.full(2 * p, -np.inf)))
-    ub2 = np.concatenate((ub, np.full(2 * p, np.inf)))
-    res2 = optimize.least_squares(resid_all, np.concatenate((res.x, c0)), bounds=(lb2, ub2), method="trf",
-                                  max_nfev=400)
-    if res2.cost < res.cost:
-        wn, z = _unpack(res2.x[: 2 * p], p)
-        return wn, z, res2.x[2 * p :]
-    return wn, z, c0
+    lb, ub = _pole_bounds(p, 1, lo / 4.0, hi * 2.0)
+    w_peak = float(omega[np.argmax(S)])
+    best = None
+    for z0, at_peak in ((0.4, False), (0.7, False), (0.2, True)):
+        wn = np.geomspace(lo, hi, p + 2)[1:-1]
+        if at_peak:
+            wn[np.argmin(np.abs(np.log(wn / w_peak)))] = w_peak
+        z = np.full(p, z0)
+        c = _linear_fit(_basis(wn, z, omega), T, rel)
+        x0 = np.clip(np.concatenate((np.log(wn), np.full(p, _logit_zeta(z0)), c)), lb + 1e-9, ub - 1e-9)
+        x, cost = _least_squares(resid, jac, x0, lb[: 2 * p], ub[: 2 * p], 400)
+        if best is None or cost < best[1]:
+            best = (x, cost)
+    wn, z = _unpack(best[0][: 2 * p], p)
+    return wn, z, best[0][2 * p :]
 
 
 def _fit_joint(om: np.ndarray, S: np.ndarray, Wv: np.ndarray, sign: np.ndarray, weight_h: np.ndarray,
                weight_v: np.ndarray, omega_n: np.ndarray, zeta: np.ndarray, C: np.ndarray,
                pole_range: tuple[float, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Joint polish of all poles and the three rows.
-
-    Residuals: dB error of |G_h|^2 against S_e, and the complex relative errors of T_u against
-    R G_h and of T_w against (+-j) R G_h (scaled so that 1 dB is about 1). The phase of G_h is
-    free: only the *relations* are prescribed, which a shared-pole realisation can meet far better
-    than a fit of the velocity rows to a fixed (e.g. minimum-phase) G_h.
-    """
+    """Joint polish of all poles and the three rows (see :func:`_joint_problem`)."""
     m = omega_n.size
-    d = 2 * m
-    floor_h = S.max() * 10.0 ** (_FLOOR_DB / 10.0)
-    target_db = _db(S, floor_h)
-    ratio = np.sqrt(Wv / np.maximum(S, floor_h * 1e-6))
-    sh = np.sqrt(weight_h)
-    sv = np.sqrt(weight_v) * (20.0 / math.log(10.0))  # relative error 0.115 (1 dB) -> 1
-
-    def unpack(x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        wn, z = _unpack(x[: 2 * m], m)
-        return wn, z, x[2 * m :].reshape(3, d)
-
-    def resid(x: np.ndarray) -> np.ndarray:
-        wn, z, c = unpack(x)
-        r = _basis(wn, z, om) @ c.T  # (K, 3)
-        gh = r[:, 0]
-        ref = ratio * gh
-        den = np.maximum(ratio * np.abs(gh), 1e-300) + np.sqrt(floor_h) * ratio * 1e-2
-        eu = sv * (r[:, 1] - ref) / den
-        ew = sv * (r[:, 2] - 1j * sign * ref) / den
-        eh = sh * (_db(np.abs(gh) ** 2, floor_h) - target_db)
-        return np.concatenate((eh, eu.real, eu.imag, ew.real, ew.imag))
-
+    resid, jac = _joint_problem(om, S, weight_h, 3, Wv, sign, weight_v)
+    lb, ub = _pole_bounds(m, 3, *pole_range)
     theta = np.concatenate((np.log(omega_n), [_logit_zeta(min(max(z, 0.021), 0.979)) for z in zeta]))
-    x0 = np.concatenate((theta, C.ravel()))
-    lb = np.concatenate((np.full(m, math.log(pole_range[0])), np.full(m, -8.0), np.full(3 * d, -np.inf)))
-    ub = np.concatenate((np.full(m, math.log(pole_range[1])), np.full(m, 8.0), np.full(3 * d, np.inf)))
-    x0 = np.clip(x0, lb + 1e-9, ub - 1e-9)
-    res = optimize.least_squares(resid, x0, bounds=(lb, ub), method="trf", x_scale="jac", max_nfev=300)
-    if res.cost <= 0.5 * float(np.sum(resid(x0) ** 2)):
-        return unpack(res.x)
-    return omega_n, zeta, C
+    x0 = np.clip(np.concatenate((theta, C.ravel())), lb + 1e-9, ub - 1e-9)
+    x, _ = _least_squares(resid, jac, x0, lb[: 2 * m], ub[: 2 * m], 600)
+    wn, z = _unpack(x[: 2 * m], m)
+    return wn, z, x[2 * m :].reshape(3, 2 * m)
 
 
 def _band_from_edges(edges: np.ndarray, density: np.ndarray, fraction: float) -> tuple[float, float]:
@@ -541,10 +642,13 @@ def fit_shaped_noise(
                         np.max(np.abs(err[2, inv90]))])
     ph_w = np.angle(resp[2] / resp[0])
     ph_uw = np.angle(resp[1] / resp[2])
+    sel = in90 & (tg.coherence >= 0.5)  # where the real sea has a definite w-zeta phase
+    sel = sel if np.any(sel) else in90
     ph_err = np.array([
-        np.max(np.abs(np.angle(np.exp(1j * (ph_w[in90] - tg.w_sign[in90] * math.pi / 2))))),
-        np.max(np.abs(np.angle(np.exp(1j * (ph_uw[in90] + tg.w_sign[in90] * math.pi / 2))))),
+        np.max(np.abs(np.angle(np.exp(1j * (ph_w[sel] - tg.w_sign[sel] * math.pi / 2))))),
+        np.max(np.abs(np.angle(np.exp(1j * (ph_uw[sel] + tg.w_sign[sel] * math.pi / 2))))),
     ]) * 180.0 / math.pi
+    min_coh = float(np.min(tg.coherence[in90]))
     # Velocity-spectrum energy centroid wavenumber (depth correction of the core view).
     kspec = _WeightedSpectrum(spectrum, depth, 2, 0, speed, heading, wavenumber=True)
     k_num = float(np.sum(encounter_spectrum(kspec, wide, speed, heading) * np.diff(wide)))  # type: ignore[arg-type]
@@ -559,7 +663,8 @@ def fit_shaped_noise(
         A=ro(A), B=ro(B), C=ro(C), q=NOISE_INTENSITY, omega_n=ro(omega_n), zeta=ro(zeta),
         n_elevation_pairs=n_pole_pairs, band=band, band90=band90, velocity_band90=vband90,
         omega_e=ro(om), targets=ro(targets), w_sign=ro(tg.w_sign), coherence=ro(tg.coherence),
-        error_db=ro(err), max_error_db=ro(max_err), phase_error_deg=ro(ph_err), m0=ro(m0),
+        error_db=ro(err), max_error_db=ro(max_err), phase_error_deg=ro(ph_err),
+        min_coherence=min_coh, m0=ro(m0),
         k_c=k_c, depth=depth, spectrum=spectrum, speed=speed, heading=heading,
     )
 
@@ -569,6 +674,8 @@ def fit_shaped_noise(
 # --------------------------------------------------------------------------------------------
 
 _BLOCK = 1 << 15  # time steps of pre-drawn noise per block
+MIN_EXTEND = 256
+"""The streaming table grows by at least this many samples per extension (amortises per-craft calls)."""
 
 
 def _wrap(angle: float) -> float:
@@ -732,28 +839,64 @@ class ShapedNoiseSea:
             done += m
         return out, x
 
-    def generate(self, duration: float) -> dict[str, np.ndarray]:
-        """Series at the lead point for t in [0, duration] (the same samples the core table holds).
+    def generate(self, duration: float, *, craft: int | None = 0) -> dict[str, np.ndarray]:
+        """Series at the lead point from t = 0 (the same samples the core table holds).
 
         Args:
-            duration: Record length [s] (> 0).
+            duration: Record length [s]: ``round(duration / dt)`` samples (>= 2) from t = 0, as
+                the other generators' ``track``.
+            craft: Which craft's stream (row); None for all craft.
 
         Returns:
-            ``t`` (T,) [s]; ``elevation`` (n, T) [m]; ``u`` (n, T) [m/s], horizontal orbital velocity
-            along the direction of wave travel at ``depth``; ``w`` (n, T) [m/s], vertical (up) at
-            ``depth``. The CG sees these ``delay0`` later; a body point, ``delays(dx, dy)`` later.
+            ``t`` (T,) [s]; ``elevation`` [m]; ``u`` [m/s], horizontal orbital velocity along the
+            direction of wave travel at ``depth``; ``w`` [m/s], vertical (up) at ``depth``; each
+            (T,) for one craft or (n, T) for ``craft=None``. The CG sees these ``delay0`` later, a
+            body point ``delays(dx, dy)`` later (eq 16).
         """
         duration = check_range("duration", duration, 0.0, 1e8, lo_open=True, unit="s")
-        T = int(math.floor(duration / self.dt + 1e-9)) + 1
+        rows = range(self.n) if craft is None else [self._craft(craft)]
+        T = int(round(duration / self.dt))
+        if T < 2:
+            raise ValueError(f"duration / dt must give at least 2 samples, got duration={duration!r}, dt={self.dt!r}")
         t = np.arange(T) * self.dt
-        if self.fit is None:
-            z = np.zeros((self.n, T))
-            return {"t": t, "elevation": z, "u": z.copy(), "w": z.copy()}
-        out = np.empty((self.n, T, 3))
-        for i, gen in enumerate(self._streams()):
-            y, _ = self._advance(gen, self._start(gen), self.n_hist + T)
-            out[i] = y[self.n_hist :]
-        return {"t": t, "elevation": out[:, :, 0], "u": out[:, :, 1], "w": out[:, :, 2]}
+        out = np.zeros((len(rows), T, 3))
+        if self.fit is not None:
+            streams = self._streams()
+            for r, i in enumerate(rows):
+                gen = streams[i]
+                y, _ = self._advance(gen, self._start(gen), self.n_hist + T)
+                out[r] = y[self.n_hist :]
+        if craft is not None:
+            out = out[0]
+        return {"t": t, "elevation": out[..., 0].copy(), "u": out[..., 1].copy(), "w": out[..., 2].copy()}
+
+    def track(self, duration: float, dt: float | None = None, *, speed: float | None = None,
+              depth: float | None = None, craft: int = 0) -> dict[str, np.ndarray]:
+        """:meth:`generate` behind the other generators' ``track`` signature (constant speed, course 0).
+
+        Args:
+            duration: Record length [s].
+            dt: Must equal the sea's ``dt`` [s] (the filters are discretised for it), or None.
+            speed: Must match the fitted speed (see :meth:`check_motion`) [m/s], or None.
+            depth: Depth for the velocities [m]; scaled from ``depth`` by exp(-k_c (depth - s0))
+                as in the core view. None: the fitted depth.
+            craft: Which craft's stream.
+        """
+        if dt is not None and abs(check_range("dt", dt, 0.0, 1.0, lo_open=True, unit="s") - self.dt) > 1e-12:
+            raise ValueError(f"dt must equal the shaped_noise sea's dt = {self.dt:g} s, got {dt!r}")
+        if speed is not None:
+            self.check_motion(check_range("speed", speed, 0.0, 60.0, unit="m/s"))
+        out = self.generate(duration, craft=craft)
+        if depth is not None and self.fit is not None:
+            f = math.exp(-self.fit.k_c * (check_range("depth", depth, 0.0, 50.0, unit="m") - self.depth))
+            out["u"] = out["u"] * f
+            out["w"] = out["w"] * f
+        return out
+
+    def _craft(self, craft: int) -> int:
+        if isinstance(craft, bool) or not isinstance(craft, (int, np.integer)) or not 0 <= craft < self.n:
+            raise ValueError(f"craft must be an integer in [0, {self.n}), got {craft!r}")
+        return int(craft)
 
     def delays(self, dx_b: np.ndarray | float, dy_b: np.ndarray | float) -> np.ndarray:
         """Eq 16 delay [s] behind the lead point of body offsets (dx_b forward, dy_b starboard) [m]."""
@@ -787,15 +930,15 @@ class ShapedNoiseSea:
         j_keep = max(0, int(math.floor((t_from - 2.0 * self.delay0) / dt)) + self.n_hist - 1)
         if j_keep < st["j0"]:
             raise ValueError(f"t_start = {t_from:g} s is earlier than the retained table allows")
-        new = j_end - st["J"]
         parts = [st["table"][:, j_keep - st["j0"] :]]
-        if new > 0:
+        if j_end > st["J"]:
+            new = max(j_end - st["J"], MIN_EXTEND)
             block = np.zeros((self.n, new, 3))
             if self.fit is not None:
                 for i, gen in enumerate(st["gens"]):
                     block[i], st["x"][i] = self._advance(gen, st["x"][i], new)
             parts.append(block)
-            st["J"] = j_end
+            st["J"] += new
         st["table"] = np.ascontiguousarray(np.concatenate(parts, axis=1))
         st["j0"] = j_keep
         st["t_prev"] = max(st["t_prev"], t_end)
@@ -839,6 +982,7 @@ class ShapedNoiseSea:
 
 __all__ = [
     "EncounterTargets",
+    "MIN_EXTEND",
     "MIN_RELATIVE_CELERITY",
     "NOISE_INTENSITY",
     "ShapedNoiseFit",

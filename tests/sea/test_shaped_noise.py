@@ -14,6 +14,7 @@ from hydrofoil_env.sea.core_view import MODE_TABLE, sea_at
 from hydrofoil_env.sea.encounter import band_holding, encounter_psd_hz
 from hydrofoil_env.sea.sea_states import resolve_spectrum
 from hydrofoil_env.sea.shaped_noise import (
+    MIN_EXTEND,
     ShapedNoiseSea,
     discretise,
     encounter_targets,
@@ -111,7 +112,7 @@ def test_following_sea_targets_have_overtaking_sign_and_partial_coherence(fits):
 @pytest.mark.parametrize("name", list(HEADINGS))
 def test_variance_and_elevation_psd(records, name):
     sea, rec, seg = records[name]
-    z = rec["elevation"][0]
+    z = rec["elevation"]
     assert z.var() == pytest.approx(SEA.hs**2 / 16.0, rel=0.05)
     f, p = welch_psd(z, sea.dt, segment_s=seg)
     target = encounter_psd_hz(SEA, f, SPEED, sea.heading)
@@ -124,11 +125,11 @@ def test_variance_and_elevation_psd(records, name):
 @pytest.mark.parametrize("name", list(HEADINGS))
 def test_velocity_psds(records, name):
     sea, rec, seg = records[name]
-    f, _ = welch_psd(rec["w"][0], sea.dt, segment_s=seg)
+    f, _ = welch_psd(rec["w"], sea.dt, segment_s=seg)
     target = _velocity_psd_hz(sea, f)
     band = band_holding(f, target, 0.9)
     for key in ("u", "w"):
-        x = rec[key][0]
+        x = rec[key]
         assert x.var() == pytest.approx(sea.fit.m0[1], rel=0.05)
         f, p = welch_psd(x, sea.dt, segment_s=seg)
         _, err = band_db_errors(f, p, target, band, n_bins=12)
@@ -138,7 +139,7 @@ def test_velocity_psds(records, name):
 @pytest.mark.parametrize("name", list(HEADINGS))
 def test_cross_spectral_phases(records, name):
     sea, rec, seg = records[name]
-    z, u, w = rec["elevation"][0], rec["u"][0], rec["w"][0]
+    z, u, w = rec["elevation"], rec["u"], rec["w"]
     f, p = welch_psd(z, sea.dt, segment_s=seg)
     band = band_holding(f, encounter_psd_hz(SEA, f, SPEED, sea.heading), 0.9)
     f, pzw = cross_spectrum(z, w, sea.dt, segment_s=seg)
@@ -182,7 +183,7 @@ def head_pair(fits):
 
 def test_streaming_equals_one_shot(head_pair):
     sea = head_pair(7)
-    rec = sea.generate(200.0)
+    rec = sea.generate(200.0, craft=None)
     lengths = []
     for t_end in (3.3, 10.0, 10.0, 47.15, 120.0, 200.0):
         view = sea.core_view_until(t_end)
@@ -196,14 +197,14 @@ def test_streaming_equals_one_shot(head_pair):
         for c, key in enumerate(("elevation", "u", "w")):
             np.testing.assert_array_equal(view.table[:, sel, c][:, ok], rec[key][:, idx[ok]])
     # Bounded memory: only the chunk plus the largest delay is kept.
-    assert max(lengths) < (80.0 + 2 * sea.delay0) / sea.dt + 10
+    assert max(lengths) < (80.0 + 2 * sea.delay0) / sea.dt + MIN_EXTEND + 10
 
 
 def test_streaming_memory_stays_bounded(head_pair):
     sea = head_pair(8, n=1)
     for k in range(1, 201):
         view = sea.core_view_until(10.0 * k)
-    assert view.table.shape[1] < (10.0 + 2 * sea.delay0) / sea.dt + 10
+    assert view.table.shape[1] < (10.0 + 2 * sea.delay0) / sea.dt + MIN_EXTEND + 10
     assert view.t0[0] <= 2000.0 - 2 * sea.delay0
 
 
@@ -232,7 +233,7 @@ def test_eq16_delays(head_pair, fits):
 
 def test_view_contract_at_cg(head_pair):
     sea = head_pair(10)
-    rec = sea.generate(30.0)
+    rec = sea.generate(30.0, craft=None)
     view = sea.core_view_until(30.0)
     assert sea.chi == pytest.approx(-math.pi)  # head sea on course north: waves travel south
     j = 200  # lead sample at 10 s: the CG sees it at 10 s + delay0
@@ -245,15 +246,32 @@ def test_view_contract_at_cg(head_pair):
 
 
 def test_determinism_and_independent_streams(head_pair):
-    a = head_pair(123).generate(600.0)
-    b = head_pair(123).generate(600.0)
-    c = head_pair(124).generate(600.0)
+    a = head_pair(123).generate(600.0, craft=None)
+    b = head_pair(123).generate(600.0, craft=None)
+    c = head_pair(124).generate(600.0, craft=None)
     for key in ("elevation", "u", "w"):
         np.testing.assert_array_equal(a[key], b[key])
     assert not np.allclose(a["elevation"], c["elevation"])
     assert abs(np.corrcoef(a["elevation"][0], a["elevation"][1])[0, 1]) < 0.2  # independent rows
     sea = head_pair(123)
     np.testing.assert_array_equal(sea.generate(100.0)["w"], sea.generate(100.0)["w"])  # repeatable
+    one = sea.generate(100.0, craft=1)
+    assert one["w"].shape == one["t"].shape == (2000,)
+    np.testing.assert_array_equal(one["w"], a["w"][1, :2000])
+
+
+def test_track_matches_generate_and_scales_depth(head_pair):
+    sea = head_pair(5)
+    rec = sea.generate(50.0)
+    tr = sea.track(50.0, 0.05, speed=SPEED, depth=sea.depth + 1.0)
+    np.testing.assert_array_equal(tr["elevation"], rec["elevation"])
+    np.testing.assert_allclose(tr["w"], rec["w"] * math.exp(-sea.fit.k_c))
+    with pytest.raises(ValueError, match="dt"):
+        sea.track(50.0, 0.01)
+    with pytest.raises(ValueError, match="constant speed"):
+        sea.track(50.0, speed=SPEED / 2)
+    with pytest.raises(ValueError, match="craft"):
+        sea.generate(10.0, craft=2)
 
 
 # ---- special cases and validation --------------------------------------------------------------
@@ -262,7 +280,7 @@ def test_determinism_and_independent_streams(head_pair):
 def test_calm_sea_is_all_zeros():
     calm = make_spectrum("neumann", hs=0.0)
     sea = ShapedNoiseSea(calm, speed=SPEED, heading=0.0, rng=np.random.default_rng(0), dt=0.05, n=3)
-    rec = sea.generate(10.0)
+    rec = sea.generate(10.0, craft=None)
     assert sea.fit is None and rec["elevation"].shape == (3, rec["t"].size)
     assert not np.any(rec["elevation"]) and not np.any(rec["u"]) and not np.any(rec["w"])
     view = sea.core_view_until(5.0)
