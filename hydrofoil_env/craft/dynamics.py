@@ -22,8 +22,14 @@ import math
 from numba import njit
 
 from ..sea.core_view import MODE_COMPONENTS, sea_at
+
+try:  # the sea team's vectorised drop-in for components_point on row i (same numbers to ~1e-15)
+    from ..sea.spectral import components_point_fast_row as _fast_row
+except ImportError:  # pragma: no cover - older sea package
+    _fast_row = None
+_FAST_ROW_MIN = 8 if _fast_row is not None else 1 << 30
 from .actuators import servo_rate
-from .foils import strip_coefficients, strip_force
+from .foils import froude_ratio, strip_coefficients, strip_force
 from .hull import station_force
 from .layout import (
     D_KEEL_CLEAR,
@@ -125,10 +131,14 @@ def sea_sample(s, i, t, x, y, z, dx_b, dy_b):
     """The same arithmetic as :func:`sea_at`, inlined into the derivative (hot path).
 
     ``sea_at`` slices the (n, N) arrays per call (``amp[i]``), which costs ~0.3 us per point in
-    calm water when it is not inlined; this copy indexes them in place. A test pins it to
-    ``sea_at`` bit for bit in both modes.
+    calm water when it is not inlined; this copy indexes them in place. With N >= 8 components it
+    calls the sea package's vectorised ``components_point_fast_row`` (polynomial sincos/exp, equal
+    to ``sea_at`` to ~1e-15 relative); otherwise, and in table mode, a test pins it to ``sea_at``
+    bit for bit.
     """
     if s.mode == MODE_COMPONENTS:
+        if s.amp.shape[1] >= _FAST_ROW_MIN:
+            return _fast_row(s.amp, s.omega, s.kx, s.ky, s.phase, i, t, x, y, z)
         amp = s.amp
         omega = s.omega
         kx = s.kx
@@ -250,6 +260,9 @@ def derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full):
     k_first = 0.0
     n_first = 0.0
     y_first = 0.0
+    fr_chord = -1.0
+    fr = 1.0
+    u2 = uu * uu
     eps = 0.0
     eps_done = False
     for k in range(ns):
@@ -270,9 +283,12 @@ def derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full):
         act = int(strip[k, S_ACT])
         delta = x[I_DELTA + act]
         vent = aux[aux_sv + k] > 0.5
+        if chord != fr_chord:
+            fr_chord = chord
+            fr = froude_ratio(math.sqrt(u2 / (g * chord))) if use_froude else 1.0
         clt, cd, ae = strip_coefficients(h, vx, vz, delta, vent, chord, strip[k, S_A], strip[k, S_INC],
                                          strip[k, S_TAU], strip[k, S_CD0], strip[k, S_INDK], strip[k, S_BSPAN],
-                                         eps if strip[k, S_REAR] > 0.5 else 0.0, clmax, use_froude, wave_drag,
+                                         eps if strip[k, S_REAR] > 0.5 else 0.0, clmax, fr, wave_drag,
                                          flap_drag, vent_lift, prox, emerge, g)
         if lag > 0.0:
             cl = x[I_LIFT + k]

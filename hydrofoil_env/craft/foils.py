@@ -9,8 +9,10 @@ submergence h under the instantaneous surface:
   K_fs = (1 + 16 r^2) / (2 + 16 r^2), r = h/c, and (optionally) the Hough & Moran finite-Froude
   ratio F = K_HM(Fn) / K_HM(inf) (capped at 1). The Hough & Moran table is for h/c = 1, where
   Fn_h = Fn_c; we evaluate it at the chord Froude number Fn_c = U / sqrt(g c), so depth enters
-  through the image factor only (choice, estimate). Evaluating it at the local Fn_h instead makes
-  the lift *grow* as a foil rises at 40 kn, which gives spurious heave and roll divergence;
+  through the image factor only (choice, estimate), and with the craft's surge speed rather than
+  each strip's local speed (it is a speed effect; this keeps it to one exp per chord and
+  derivative). Evaluating it at the local Fn_h instead makes the lift *grow* as a foil rises at
+  40 kn, which gives spurious heave and roll divergence;
 * ventilated: C_L = vent_lift_factor * C_La alpha_eff (Tulin pi/2 alpha vs 2 pi alpha);
 * wetted strips blend smoothly to the ventilated value for h/c < proximity_depth, and every strip
   ramps to zero lift as h/c -> 0 (a strip out of the water lifts nothing);
@@ -75,7 +77,7 @@ def depth_factor(h, chord, speed2, g, use_froude):
 
 @njit(inline="always")
 def strip_coefficients(h, vx, vz, delta, ventilated, chord, a, inc, tau, cd0, indk, bspan, eps,
-                       clmax, use_froude, wave_drag, flap_drag, vent_lift, prox, emerge, g):
+                       clmax, froude, wave_drag, flap_drag, vent_lift, prox, emerge, g):
     """Lift and drag coefficients of one strip.
 
     Args:
@@ -85,7 +87,8 @@ def strip_coefficients(h, vx, vz, delta, ventilated, chord, a, inc, tau, cd0, in
         ventilated: Hysteresis flag (True = ventilated).
         chord, a, inc, tau, cd0, indk, bspan: Strip geometry and section data (see model.py).
         eps: Downwash angle at this strip [rad].
-        clmax, use_froude, wave_drag, flap_drag, vent_lift, prox, emerge: HydroParams values.
+        froude: Finite-Froude ratio F(Fn_c) of this strip (1 = off), see :func:`froude_ratio`.
+        clmax, wave_drag, flap_drag, vent_lift, prox, emerge: HydroParams values.
         g: Gravity [m/s^2].
 
     Returns:
@@ -107,7 +110,8 @@ def strip_coefficients(h, vx, vz, delta, ventilated, chord, a, inc, tau, cd0, in
     cdv = cd0 + abs(clv * ae)
     if ventilated:
         return e * clv, cdv, ae
-    clw = depth_factor(h, chord, v2, g, use_froude) * cll
+    rr = r * r
+    clw = froude * (1.0 + 16.0 * rr) / (2.0 + 16.0 * rr) * cll
     if clw > clmax:
         clw = clmax
     elif clw < -clmax:

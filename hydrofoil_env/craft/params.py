@@ -461,7 +461,7 @@ def ref70(**overrides: object) -> CraftParams:
     """REF-70: the paper's 70-ton, 40-kn craft, conventional layout (physics.md 1.4; estimates).
 
     Forward foil 6.0 m x 1.25 m split port/stbd (two 3.0 m halves, each on its own strut, 5 strips
-    each), aft foil 4.5 m x 0.90 m on the steerable aft strut (6 strips), 14.5 m apart with the
+    each), aft foil 4.5 m x 0.90 m on the steerable aft strut (5 strips), 14.5 m apart with the
     CG placed for a 70/30 load split (x_f = +4.35 m, x_a = -10.15 m). Masses and inertias as
     physics.md 1.4 (radii of gyration 0.35 B, 0.25 L, 0.27 L).
 
@@ -492,7 +492,7 @@ def ref70(**overrides: object) -> CraftParams:
         FoilParams(name="fwd_stbd", x=xf, y=1.5, z=_FOIL_Z, span=3.0, chord=1.25, effective_span=6.0,
                    incidence=4.9 * DEG, n_strips=5, actuator=1),
         FoilParams(name="aft", x=xa, y=0.0, z=_FOIL_Z, span=4.5, chord=0.90, incidence=4.6 * DEG,
-                   n_strips=6, actuator=2),
+                   n_strips=5, actuator=2),
     )
     struts = (
         StrutParams(name="fwd_port", x=xf, y=-1.5, z_root=_KEEL_Z, z_tip=_FOIL_Z, chord=0.90),

@@ -37,16 +37,21 @@ def _points(rng, n):
 
 def test_inlined_sea_sampler_equals_sea_at_bitwise():
     rng = np.random.default_rng(3)
-    n, nc = 3, 25
-    w = rng.uniform(0.4, 3.0, (n, nc))
-    k = w**2 / 9.80665
-    chi = rng.uniform(0, 2 * np.pi, (n, nc))
-    amp = rng.uniform(0.0, 0.3, (n, nc))
-    amp[0, 3] = 0.0
-    comp = components_view(amp, w, k * np.cos(chi), k * np.sin(chi), rng.uniform(0, 6, (n, nc)))
-    for t in (0.0, 3.7, 123.4):
-        out = _both(comp, _points(rng, n), t)
-        assert np.array_equal(out[:, 0], out[:, 1])
+    n = 3
+    for nc in (1, 5, 25, 200):
+        w = rng.uniform(0.4, 3.0, (n, nc))
+        k = w**2 / 9.80665
+        chi = rng.uniform(0, 2 * np.pi, (n, nc))
+        amp = rng.uniform(0.0, 0.3, (n, nc))
+        amp[0, 0] = 0.0
+        comp = components_view(amp, w, k * np.cos(chi), k * np.sin(chi), rng.uniform(0, 6, (n, nc)))
+        for t in (0.0, 3.7, 123.4):
+            out = _both(comp, _points(rng, n), t)
+            if nc < 8:  # the exact loop: bit for bit
+                assert np.array_equal(out[:, 0], out[:, 1])
+            else:  # the sea package's vectorised row kernel: to rounding
+                scale = np.abs(out[:, 1]).max() + 1e-300
+                assert np.abs(out[:, 0] - out[:, 1]).max() < 1e-12 * scale * np.sqrt(nc)
     # table mode
     L = 500
     z1 = np.zeros(n)

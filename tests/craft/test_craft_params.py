@@ -31,7 +31,7 @@ def test_ref70_particulars():
 def test_model_arrays():
     m = build_model(ref70())
     ns = m.strip.shape[0]
-    assert ns == 16
+    assert ns == 15
     for k in range(3):
         assert (m.strip[:, S_FOIL] == k).sum() >= 5
     # mass matrix: symmetric positive definite, inverse consistent, added mass present in heave
@@ -42,7 +42,7 @@ def test_model_arrays():
         1025 * math.pi / 4 * (1.25**2 * 6.0 + 0.9**2 * 4.5), rel=1e-9)
     # mirror pairs are exact mirrors
     first = np.flatnonzero(m.strip[:, S_PAIR] == 1.0)
-    assert len(first) == 8
+    assert len(first) == 7
     for k in first:
         assert m.strip[k + 1, S_PAIR] == 2.0 and m.strip[k + 1, S_Y] == -m.strip[k, S_Y]
     assert sorted(m.strut[:, T_PAIR]) == [0.0, 1.0, 2.0]
