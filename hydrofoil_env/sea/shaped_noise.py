@@ -89,6 +89,24 @@ _N_FIT_BINS = 160  # log-spaced encounter-frequency bins of the fit grid
 _N_EXTRA_PAIRS = 3  # extra modal blocks used only by the velocity rows
 
 
+def _wrap(angle: float) -> float:
+    """Angle wrapped to [-pi, pi) [rad]."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def _same_spectrum(a: WaveSpectrum, b: WaveSpectrum) -> bool:
+    """Equal spectra (NaN fields, e.g. an unused wind speed, compare equal)."""
+    fields = ("hs", "tp", "gamma", "wind_speed")
+    return a.kind == b.kind and bool(np.allclose([getattr(a, f) for f in fields], [getattr(b, f) for f in fields],
+                                                 rtol=1e-12, atol=0.0, equal_nan=True))
+
+
+def _check_int(name: str, value: int, lo: int, hi: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= value <= hi:
+        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {value!r}")
+    return int(value)
+
+
 # --------------------------------------------------------------------------------------------
 # Targets
 # --------------------------------------------------------------------------------------------
@@ -287,7 +305,7 @@ class ShapedNoiseFit:
         w_sign: (K,) +1 where w leads zeta by 90 deg, -1 where it lags.
         coherence: (K,) the real sea's squared w-zeta coherence (the filters have 1).
         error_db: (3, K) fitted |G|^2 over target [dB] on the grid.
-        max_error_db: (3,) max |error| over ``band90`` (elevation, u; w over ``velocity_band90``) [dB].
+        max_error_db: (3,) max |error| [dB]: elevation over ``band90``, u and w over ``velocity_band90``.
         phase_error_deg: (2,) max phase error of w vs zeta and u vs w over ``band90`` where the
             real sea's squared coherence is >= 0.5 (elsewhere the phase is not defined) [deg].
         min_coherence: Smallest squared w-zeta coherence of the real sea over ``band90`` [-]
@@ -351,7 +369,7 @@ def _minimum_phase(omega: np.ndarray, power: np.ndarray, floor: float) -> np.nda
 
 
 def _unpack(theta: np.ndarray, p: int) -> tuple[np.ndarray, np.ndarray]:
-    omega_n = np.exp(theta[:p])
+    omega_n = np.exp(np.clip(theta[:p], -30.0, 30.0))
     zeta = 0.02 + 0.96 / (1.0 + np.exp(-np.clip(theta[p : 2 * p], -40.0, 40.0)))  # (0.02, 0.98): stable complex pairs
     return omega_n, zeta
 
@@ -574,8 +592,14 @@ def fit_shaped_noise(
     Returns:
         The fitted filters, scaled so that each output's stationary variance equals its target m0.
     """
+    if not isinstance(spectrum, WaveSpectrum):
+        raise TypeError(f"spectrum must be a WaveSpectrum, got {type(spectrum).__name__}")
     if spectrum.hs <= 0.0:
         raise ValueError("fit_shaped_noise needs hs > 0 (a calm sea needs no filter)")
+    speed = check_range("speed", speed, 0.0, 60.0, unit="m/s")
+    heading = _wrap(check_finite("heading", heading))
+    depth = check_range("depth", depth, 0.0, 50.0, unit="m")
+    n_pole_pairs = _check_int("n_pole_pairs", n_pole_pairs, 2, 8)
     # A wide grid first, to locate the band; then the fit grid on the 99 % band, extended.
     lo_w, hi_w = spectrum.omega_range(0.99999)
     dense = np.linspace(lo_w, hi_w, 4001)
@@ -603,7 +627,6 @@ def fit_shaped_noise(
     z_x = np.full(_N_EXTRA_PAIRS, 0.7)
     omega_n = np.concatenate((wn_h, wn_x))
     zeta = np.concatenate((z_h, z_x))
-    A, B = modal_matrices(omega_n, zeta)
     V = _basis(omega_n, zeta, om)
     c_full_h = np.concatenate((c_h, np.zeros(2 * _N_EXTRA_PAIRS)))
     g_h = V @ c_full_h
@@ -676,17 +699,6 @@ def fit_shaped_noise(
 _BLOCK = 1 << 15  # time steps of pre-drawn noise per block
 MIN_EXTEND = 256
 """The streaming table grows by at least this many samples per extension (amortises per-craft calls)."""
-
-
-def _wrap(angle: float) -> float:
-    """Angle wrapped to [-pi, pi) [rad]."""
-    return (angle + math.pi) % (2.0 * math.pi) - math.pi
-
-
-def _check_int(name: str, value: int, lo: int, hi: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= value <= hi:
-        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {value!r}")
-    return int(value)
 
 
 class ShapedNoiseSea:
@@ -797,8 +809,9 @@ class ShapedNoiseSea:
         if calm:
             self.fit = None
         elif fit is not None:
-            if not isinstance(fit, ShapedNoiseFit) or (fit.spectrum, fit.speed, fit.depth) != (
-                spectrum, self.speed, self.depth) or abs(_wrap(fit.heading - self.heading)) > 1e-12:
+            if not isinstance(fit, ShapedNoiseFit) or not _same_spectrum(fit.spectrum, spectrum) or (
+                    abs(fit.speed - self.speed) > 1e-12 or abs(fit.depth - self.depth) > 1e-12
+                    or abs(_wrap(fit.heading - self.heading)) > 1e-12):
                 raise ValueError("fit must be a ShapedNoiseFit for the same spectrum, speed, heading and depth")
             self.fit = fit
         else:

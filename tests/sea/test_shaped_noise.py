@@ -330,6 +330,19 @@ def test_bad_types_and_dt_above_nyquist(fits):
         sea.core_view_until(math.nan)
 
 
+def test_fit_inputs_validated_and_fit_reuse_checked(fits):
+    with pytest.raises(TypeError, match="spectrum"):
+        fit_shaped_noise(None, speed=SPEED, heading=0.0)
+    with pytest.raises(ValueError, match="hs > 0"):
+        fit_shaped_noise(make_spectrum("neumann", hs=0.0), speed=SPEED, heading=0.0)
+    with pytest.raises(ValueError, match="speed"):
+        fit_shaped_noise(SEA, speed=-3.0, heading=0.0)
+    with pytest.raises(ValueError, match="fit"):
+        ShapedNoiseSea(SEA, **_kwargs(depth=2.5, fit=fits["head"]))
+    same = resolve_spectrum("neumann", sea_state="upper-4")  # an equal, separately built spectrum
+    assert ShapedNoiseSea(same, **_kwargs(heading=2 * math.pi, fit=fits["head"])).fit is fits["head"]
+
+
 def test_surf_riding_refused():
     c = G / SEA.omega_peak
     with pytest.raises(ValueError, match=r"(?s)speed.*heading.*surf-riding"):
