@@ -94,9 +94,21 @@ class AcsParams:
         k_h: Height-error gain of the heave-acceleration command [1/s^2].
         k_hdot: Height-rate gain of the heave-acceleration command [1/s].
         k_hi: Height-error integral gain [1/s^3].
+        k_a: Vertical-acceleration feedback of the heave command [-] (the CG accelerometer reading
+            subtracted from the command: disturbance forces are cut by 1 / (1 + k_a)).
+        k_trough: Trough-contouring gain [1/s^2]: when the bow sensor reads more than
+            ``trough_margin`` above its set-point (a deep trough arriving), the heave command gets
+            ``-k_trough (h_meas - h_set - trough_margin)`` so the foils follow the trough instead of
+            broaching (the broach-prevention logic of production ACSs, physics.md 1.2).
+        trough_margin: Height excess that triggers trough contouring [m].
         k_theta: Pitch-error gain of the pitch-acceleration command [1/s^2].
         k_q: Pitch-rate gain of the pitch-acceleration command [1/s].
         k_thetai: Pitch-error integral gain [1/s^3].
+        k_qdot: Pitch-acceleration feedback of the pitch command [-] (pitch acceleration measured
+            as the difference of the forward and aft accelerometers over their spacing; wave
+            pitching moments are cut by 1 / (1 + k_qdot)).
+        accel_fwd_x: Forward accelerometer position forward of the CG [m].
+        accel_aft_x: Aft accelerometer position forward of the CG [m] (negative = aft).
         k_phi: Roll-error gain of the differential flap [rad/rad].
         k_p: Roll-rate gain of the differential flap [rad/(rad/s)].
         k_r: Yaw-rate-error gain of the rudder [rad/(rad/s)].
@@ -124,9 +136,15 @@ class AcsParams:
     k_h: float = 4.0
     k_hdot: float = 1.5
     k_hi: float = 0.8
+    k_a: float = 0.0
+    k_trough: float = 0.0
+    trough_margin: float = 0.8
     k_theta: float = 16.0
     k_q: float = 2.0
     k_thetai: float = 2.0
+    k_qdot: float = 0.0
+    accel_fwd_x: float = 9.0
+    accel_aft_x: float = -9.0
     k_phi: float = 1.5
     k_p: float = 0.2
     k_r: float = 1.5
@@ -149,14 +167,18 @@ class AcsParams:
     def __post_init__(self) -> None:
         check_choice("AcsParams.tuning", self.tuning, TUNINGS)
         for f in fields(self):
-            if f.name in ("tuning", "alloc", "theta_c", "sensor_x", "sensor_y", "sensor_z"):
+            if f.name in ("tuning", "alloc", "theta_c", "sensor_x", "sensor_y", "sensor_z", "accel_fwd_x",
+                          "accel_aft_x"):
                 continue
             lo_open = f.name in ("omega_c", "zeta_c", "flap_limit", "rudder_limit", "bank_limit")
             check_range(f"AcsParams.{f.name}", getattr(self, f.name), 0.0, 1e4, lo_open=lo_open)
         check_range("AcsParams.theta_c", self.theta_c, -0.3, 0.3, unit="rad")
         check_range("AcsParams.bank_limit", self.bank_limit, 0.0, 60 * DEG, lo_open=True, unit="rad")
-        for name in ("sensor_x", "sensor_y", "sensor_z"):
+        for name in ("sensor_x", "sensor_y", "sensor_z", "accel_fwd_x", "accel_aft_x"):
             check_range(f"AcsParams.{name}", getattr(self, name), -100.0, 100.0, unit="m")
+        if not self.accel_fwd_x > self.accel_aft_x + 1.0:
+            raise ValueError(f"AcsParams.accel_fwd_x must lie > 1 m forward of accel_aft_x, got "
+                             f"{self.accel_fwd_x} and {self.accel_aft_x}")
         a = np.asarray(self.alloc, dtype=float)
         if a.shape != (2, 2) or not np.isfinite(a).all():
             raise ValueError(f"AcsParams.alloc must be a finite 2 x 2 matrix, got {self.alloc!r}")
@@ -189,16 +211,19 @@ def acs_params(model_or_params: object = None, *, tuning: str = "default") -> Ac
     """
     check_choice("tuning", tuning, TUNINGS)
     sensor = (10.0, 0.0, 0.0)
+    acc_x = (9.0, -9.0)
     flap_lim = 15.0 * DEG
     rud_lim = 10.0 * DEG
     power = FLAP_POWER_REF70
     if model_or_params is not None:
         if hasattr(model_or_params, "sensors") and hasattr(model_or_params, "servos"):  # CraftParams
             sensor = tuple(float(v) for v in model_or_params.sensors.bow_sensor)
+            acc_x = (float(model_or_params.sensors.fwd_station[0]), float(model_or_params.sensors.aft_station[0]))
             flap_lim = float(min(s.position_limit for s in model_or_params.servos[:3]))
             rud_lim = float(model_or_params.servos[3].position_limit)
         elif hasattr(model_or_params, "sens") and hasattr(model_or_params, "servo"):  # CraftModel
             sensor = tuple(float(v) for v in np.asarray(model_or_params.sens)[0])
+            acc_x = (float(np.asarray(model_or_params.sens)[2, 0]), float(np.asarray(model_or_params.sens)[3, 0]))
             servo = np.asarray(model_or_params.servo)
             flap_lim = float(servo[:3, 2].min())
             rud_lim = float(servo[3, 2])
@@ -207,7 +232,8 @@ def acs_params(model_or_params: object = None, *, tuning: str = "default") -> Ac
                              f"got {type(model_or_params).__name__}")
     alloc = allocation_matrix(power)
     return AcsParams(tuning=tuning, alloc=tuple(map(tuple, alloc.tolist())), sensor_x=sensor[0],
-                     sensor_y=sensor[1], sensor_z=sensor[2], flap_limit=flap_lim, rudder_limit=rud_lim,
+                     sensor_y=sensor[1], sensor_z=sensor[2], accel_fwd_x=acc_x[0], accel_aft_x=acc_x[1],
+                     flap_limit=flap_lim, rudder_limit=rud_lim,
                      **_GAINS[tuning])
 
 
@@ -326,8 +352,13 @@ def acs_command(p: AcsParams, state: np.ndarray, measured: np.ndarray, setpoint:
     e_th = p.theta_c - theta
     ih = x[:, K_IH]
     ith = x[:, K_ITH]
-    a_cmd = p.k_h * e_h - p.k_hdot * v_hat + p.k_hi * ih
+    a_cmd = p.k_h * e_h - p.k_hdot * v_hat + p.k_hi * ih - p.k_a * az
+    a_cmd = a_cmd - p.k_trough * np.maximum(h_meas - h_set - p.trough_margin, 0.0)
     al_cmd = p.k_theta * e_th - p.k_q * q_rate + p.k_thetai * ith
+    if p.k_qdot > 0.0:
+        # vertical accelerometers (+ up) at x_f and x_a: a_f - a_a = (x_f - x_a) q_dot (rigid body)
+        qdot = (y[:, M_AZ_FWD] - y[:, M_AZ_AFT]) / (p.accel_fwd_x - p.accel_aft_x)
+        al_cmd = al_cmd - p.k_qdot * qdot
     alloc = np.asarray(p.alloc, dtype=float)
     d_sym = alloc[0, 0] * a_cmd + alloc[0, 1] * al_cmd
     d_aft = alloc[1, 0] * a_cmd + alloc[1, 1] * al_cmd

@@ -1,0 +1,227 @@
+"""``hydrofoil-eval``: fly a controller (the ACS, trim held, or a saved SB3 model) and report seakeeping.
+
+Examples::
+
+    hydrofoil-eval --controller acs --sea shaped_noise --spectrum neumann --sea-state upper-4 \
+        --heading-deg 0 --speed-kn 40 --duration-s 600 --seed 1 --json out.json --plots figs/
+    hydrofoil-eval --controller none --sea-state 3 4 upper-4 --heading-deg 0 90 180
+    hydrofoil-eval --sea regular --wave-height-ft 5 --wave-length-ft 75 --turn-rate-dps 3 --duration-s 150
+
+Lists given to ``--sea-state``, ``--heading-deg`` and ``--speed-kn`` run as a grid (progress bar).
+The ACS runs at 20 Hz (``--control-dt-s 0.05``), the environment's default agent rate.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import math
+import os
+import sys
+from typing import Any
+
+import numpy as np
+
+from hydrofoil_env.constants import DEG, FOOT, KNOT
+from hydrofoil_env.control.acs import TUNINGS
+from hydrofoil_env.sea.sea_states import sea_state_names
+from hydrofoil_env.sea.spectra import SPECTRA
+
+from .evaluate import METRIC_KEYS, EvalResult, evaluate
+
+__all__ = ["build_parser", "main", "run_grid", "table"]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Argument parser (units in the option names)."""
+    p = argparse.ArgumentParser(
+        prog="hydrofoil-eval",
+        description="Fly a controller through a sea and report RMS/significant/peak accelerations, pitch, roll, "
+        "heave, broaches, hull contacts, spectra peaks and MSI (paper Figs 2-7).",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument("--controller", default="acs",
+                   help="acs, none (trim controls held) or the path of a saved SB3 model")
+    p.add_argument("--acs-tuning", default="default", choices=list(TUNINGS), help="ACS gain set")
+    p.add_argument("--sb3-control", default="direct", choices=["direct", "residual"],
+                   help="how a saved SB3 model's action is applied (as in its training env)")
+    p.add_argument("--sea", default="shaped_noise", choices=["calm", "regular", "shaped_noise", "spectral"])
+    p.add_argument("--spectrum", default="neumann", choices=list(SPECTRA) + ["pm", "bretschneider"])
+    p.add_argument("--sea-state", nargs="+", default=None,
+                   help=f"preset(s): {', '.join(sea_state_names())} (default upper-4)")
+    p.add_argument("--hs-m", type=float, default=None, help="significant wave height [m] (instead of --sea-state)")
+    p.add_argument("--wind-speed-kn", type=float, default=None, help="Neumann wind speed [kn] (instead of --sea-state)")
+    p.add_argument("--tp-s", type=float, default=None, help="modal period for ittc/jonswap [s]")
+    p.add_argument("--wave-height-ft", type=float, default=5.0, help="regular wave height [ft]")
+    p.add_argument("--wave-length-ft", type=float, default=75.0, help="regular wave length [ft]")
+    p.add_argument("--heading-deg", type=float, nargs="+", default=[0.0],
+                   help="wave heading(s) relative to the course, 0 = head sea, 180 = following")
+    p.add_argument("--speed-kn", type=float, nargs="+", default=[40.0], help="speed(s) [kn]")
+    p.add_argument("--duration-s", type=float, default=600.0, help="flight time [s]")
+    p.add_argument("--warmup-s", type=float, default=10.0, help="start of the statistics window [s]")
+    p.add_argument("--dt", type=float, default=0.01, help="physics step [s]")
+    p.add_argument("--control-dt-s", type=float, default=0.05, help="controller period [s] (20 Hz)")
+    p.add_argument("--turn-rate-dps", type=float, default=None, help="helm yaw-rate command [deg/s] (fixed helm)")
+    p.add_argument("--turn-start-s", type=float, default=10.0, help="time the helm is put over [s]")
+    p.add_argument("--seed", type=int, default=1, help="random seed (sea and sensor noise)")
+    p.add_argument("--n-components", type=int, default=200, help="components of the spectral sea")
+    p.add_argument("--json", default=None, help="write {\"runs\": [...]} here")
+    p.add_argument("--plots", default=None, help="write time-history and spectrum PNGs (Figs 2-7) into this folder")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return p
+
+
+def _validate(args: argparse.Namespace) -> None:
+    def finite(name: str, v: float | None, lo: float, hi: float, unit: str) -> None:
+        if v is not None and not (math.isfinite(v) and lo <= v <= hi):
+            raise ValueError(f"--{name} must be in [{lo:g}, {hi:g}] {unit}, got {v}")
+
+    finite("duration-s", args.duration_s, 1.0, 1e5, "s")
+    finite("warmup-s", args.warmup_s, 0.0, args.duration_s, "s")
+    finite("dt", args.dt, 1e-4, 0.05, "s")
+    finite("control-dt-s", args.control_dt_s, args.dt, 1.0, "s")
+    for v in args.speed_kn:
+        finite("speed-kn", v, 10.0, 58.0, "kn")
+    for v in args.heading_deg:
+        finite("heading-deg", v, -360.0, 360.0, "deg")
+    finite("hs-m", args.hs_m, 0.0, 20.0, "m")
+    finite("wind-speed-kn", args.wind_speed_kn, 1.0, 80.0, "kn")
+    finite("wave-height-ft", args.wave_height_ft, 0.01, 60.0, "ft")
+    finite("wave-length-ft", args.wave_length_ft, 3.0, 6000.0, "ft")
+    finite("turn-rate-dps", args.turn_rate_dps, -25.0, 25.0, "deg/s")
+    finite("turn-start-s", args.turn_start_s, 0.0, args.duration_s, "s")
+    if args.seed < 0:
+        raise ValueError(f"--seed must be >= 0, got {args.seed}")
+    if args.sea_state is not None:
+        names = sea_state_names()
+        for s in args.sea_state:
+            if s not in names:
+                raise ValueError(f"--sea-state must be one of {', '.join(names)}, got {s!r}")
+        if args.hs_m is not None or args.wind_speed_kn is not None:
+            raise ValueError("--sea-state, --hs-m and --wind-speed-kn are exclusive")
+    if args.hs_m is not None and args.wind_speed_kn is not None:
+        raise ValueError("--hs-m and --wind-speed-kn are exclusive")
+    if args.controller not in ("acs", "none") and not (os.path.exists(args.controller)
+                                                      or os.path.exists(args.controller + ".zip")):
+        raise ValueError(f"--controller must be acs, none or the path of a saved SB3 model, got {args.controller!r}")
+
+
+def _grid(args: argparse.Namespace) -> list[dict[str, Any]]:
+    states = args.sea_state if args.sea_state is not None else [None]
+    if args.sea in ("calm", "regular"):
+        states = [None]
+    out = []
+    for ss, hd, sp in itertools.product(states, args.heading_deg, args.speed_kn):
+        kw: dict[str, Any] = dict(
+            controller=args.controller, sea=args.sea, spectrum=args.spectrum, sea_state=ss, hs=args.hs_m,
+            wind_speed=None if args.wind_speed_kn is None else args.wind_speed_kn * KNOT, tp=args.tp_s,
+            heading=hd * DEG, speed=sp * KNOT, duration=args.duration_s, dt=args.dt, control_dt=args.control_dt_s,
+            seed=args.seed, acs_tuning=args.acs_tuning, warmup=args.warmup_s, n_components=args.n_components,
+            turn_rate=None if args.turn_rate_dps is None else args.turn_rate_dps * DEG, turn_start=args.turn_start_s,
+        )
+        if args.sea == "regular":
+            kw.update(wave_height=args.wave_height_ft * FOOT, wave_length=args.wave_length_ft * FOOT)
+        out.append(kw)
+    return out
+
+
+def run_grid(grids: list[dict[str, Any]], *, progress: bool = True) -> list[EvalResult]:
+    """Evaluate every run of a grid (keyword dicts of :func:`baselines.evaluate.evaluate`)."""
+    it = grids
+    bar = None
+    if progress and len(grids) > 1:
+        try:
+            from tqdm import tqdm
+
+            bar = tqdm(total=len(grids), desc="hydrofoil-eval", unit="run", file=sys.stderr)
+        except ImportError:  # pragma: no cover
+            bar = None
+    results = []
+    for kw in it:
+        results.append(evaluate(**kw))
+        if bar is not None:
+            bar.update(1)
+    if bar is not None:
+        bar.close()
+    return results
+
+
+_TABLE_COLS = (
+    ("controller", "ctrl", "{}"), ("sea_state", "SS", "{}"), ("heading_deg", "hdg", "{:.0f}"),
+    ("speed_kn", "kn", "{:.0f}"), ("rms_accel_steering_ftps2", "a_rms ft/s2", "{:.2f}"),
+    ("sig_accel_steering_g", "a_1/3 g", "{:.3f}"), ("max_accel_steering_g", "a_max g", "{:.3f}"),
+    ("accel_peak_hz", "a_pk Hz", "{:.2f}"), ("rms_pitch_deg", "pitch deg", "{:.2f}"),
+    ("pitch_peak_hz", "th_pk Hz", "{:.2f}"), ("rms_roll_deg", "roll deg", "{:.2f}"),
+    ("rms_heave_m", "heave m", "{:.2f}"), ("broaches", "broach", "{}"), ("hull_contacts", "hull", "{}"),
+    ("msi_2h_pct", "MSI %", "{:.1f}"), ("terminated", "term", "{}"),
+)
+
+
+def table(runs: list[dict[str, Any]]) -> str:
+    """Human-readable table of run metrics."""
+    def fmt(v: Any, f: str) -> str:
+        if v is None or (isinstance(v, float) and not math.isfinite(v)):
+            return "-"
+        try:
+            return f.format(v)
+        except (ValueError, TypeError):
+            return str(v)
+
+    head = [c[1] for c in _TABLE_COLS]
+    rows = [[fmt(r.get(k), f) for k, _, f in _TABLE_COLS] for r in runs]
+    w = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(head)]
+    lines = ["  ".join(h.rjust(w[i]) for i, h in enumerate(head))]
+    lines += ["  ".join(c.rjust(w[i]) for i, c in enumerate(r)) for r in rows]
+    return "\n".join(lines)
+
+
+def _jsonable(obj: Any) -> Any:
+    if isinstance(obj, dict):
+        return {k: _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.generic):
+        obj = obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def write_json(path: str, runs: list[dict[str, Any]]) -> None:
+    """Write ``{"runs": [...]}``."""
+    missing = [k for k in METRIC_KEYS if any(k not in r for r in runs)]
+    if missing:
+        raise RuntimeError(f"runs miss the keys {missing}")
+    with open(path, "w") as fh:
+        json.dump({"runs": _jsonable(runs)}, fh, indent=2)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console entry point."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        _validate(args)
+        grids = _grid(args)
+        results = run_grid(grids, progress=not args.no_progress)
+    except ValueError as exc:
+        parser.error(str(exc))
+    except NotImplementedError as exc:
+        print(f"hydrofoil-eval: {exc}", file=sys.stderr)
+        return 2
+    runs = [r.metrics for r in results]
+    print(table(runs))
+    if args.json:
+        write_json(args.json, runs)
+    if args.plots:
+        from .plots import plot_run
+
+        os.makedirs(args.plots, exist_ok=True)
+        for i, r in enumerate(results):
+            plot_run(r, args.plots, tag="" if len(results) == 1 else f"_{i:02d}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

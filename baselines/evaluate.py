@@ -1,0 +1,273 @@
+"""One evaluation function for every controller: ``acs``, ``none`` (trim held) and a saved SB3 model.
+
+:func:`evaluate` builds the sea (:func:`hydrofoil_env.sea.factory.make_sea`), trims the craft at
+the requested speed, wraps the controller as ``simulate``'s command callable (a policy with the SB3
+``predict`` protocol, called every ``control_dt`` = 0.05 s with the measured sensors), flies it
+with :func:`hydrofoil_env.sim.simulate` and reduces the trajectory to the metrics of
+:data:`METRIC_KEYS` with the signal tools of :mod:`hydrofoil_env.analysis.metrics`.
+
+Timing: the ACS runs at a fixed 20 Hz (``control_dt = 0.05 s``), the environment's default agent
+rate, so the environment's residual mode with a zero action reproduces ``--controller acs``.
+
+Statistics are taken over ``[warmup, duration]`` (default warm-up 10 s, so the start from calm
+trim does not enter). Peak frequencies are those of the Welch spectra (60 s Hann segments) of the
+recorded series, i.e. in the encounter domain.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from hydrofoil_env.analysis.metrics import msi_pct, peak_frequency_hz, rms
+from hydrofoil_env.constants import DEG, FOOT, KNOT, G
+from hydrofoil_env.control.acs import TUNINGS
+from hydrofoil_env.craft.model import CraftModel, build_model
+from hydrofoil_env.craft.params import CraftParams, ref70
+from hydrofoil_env.sea.factory import GENERATORS, make_sea, make_spectrum_from_selectors
+from hydrofoil_env.sim.simulate import Trajectory, simulate
+from hydrofoil_env.sim.trim import trim
+from hydrofoil_env.validation import check_choice, check_range
+
+from .acs_policy import AcsPolicy, TrimPolicy
+
+__all__ = ["METRIC_KEYS", "EvalResult", "evaluate", "load_controller", "metrics_from_trajectory"]
+
+METRIC_KEYS = (
+    "controller", "acs_tuning", "sea", "spectrum", "sea_state", "hs_m", "wind_speed_kn", "heading_deg", "speed_kn",
+    "duration_s", "seed", "rms_accel_steering_mps2", "rms_accel_steering_ftps2", "sig_accel_steering_g",
+    "max_accel_steering_g", "accel_peak_hz", "rms_accel_fwd_mps2", "rms_accel_aft_mps2", "rms_pitch_deg",
+    "pitch_peak_hz", "rms_roll_deg", "rms_heave_m", "rms_height_error_m", "broaches", "hull_contacts",
+    "heading_change_deg", "surface_saturation_pct", "msi_2h_pct", "terminated",
+)
+"""Keys every run's JSON object carries (the issue's list)."""
+
+CONTROLLERS = ("acs", "none")
+"""Built-in controllers; anything else is taken as the path of a saved SB3 model."""
+
+TERMINATION = {"max_roll": 30.0 * DEG, "max_pitch": 15.0 * DEG, "min_speed_ratio": 0.5}
+"""A run is ``terminated`` (foilborne flight lost) on hull contact, |roll| or |pitch| above these, or
+speed below this fraction of the set-point."""
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class EvalResult:
+    """One evaluated run.
+
+    Attributes:
+        metrics: The JSON-able metrics (:data:`METRIC_KEYS` and a few extras).
+        trajectory: The recorded :class:`~hydrofoil_env.sim.simulate.Trajectory` (n = 1).
+        bow_height_setpoint: ACS height set-point [m].
+        warmup: Start of the statistics window [s].
+        sea_elevation_bow: (T,) surface elevation under the bow sensor [m] (from the sensor and the pose).
+    """
+
+    metrics: dict[str, Any]
+    trajectory: Trajectory
+    bow_height_setpoint: float
+    warmup: float
+    sea_elevation_bow: np.ndarray = field(repr=False)
+
+
+def load_controller(controller: str, model: CraftModel, *, tuning: str, tr, dt: float,
+                    yaw_rate: float | Callable[[float], float]) -> Any:
+    """A policy with the SB3 predict protocol for ``controller`` (``acs``, ``none`` or a model path).
+
+    Raises:
+        ValueError: for a path that does not exist.
+        NotImplementedError: for an SB3 model (see the message).
+    """
+    if controller == "acs":
+        return AcsPolicy(model, tuning=tuning, trim_result=tr, dt=dt, yaw_rate=yaw_rate)
+    if controller == "none":
+        return TrimPolicy(model, trim_result=tr)
+    if not os.path.exists(controller) and not os.path.exists(controller + ".zip"):
+        raise ValueError(f"controller must be one of {', '.join(CONTROLLERS)} or the path of a saved SB3 model, "
+                         f"got {controller!r} (no such file)")
+    from .sb3_policy import SB3SensorPolicy
+
+    return SB3SensorPolicy(controller, model, tr, dt=dt)
+
+
+def _sea_elevation_bow(model: CraftModel, trj: Trajectory) -> np.ndarray:
+    """Surface elevation under the bow sensor [m] from its reading and the craft pose (up +)."""
+    sx, sy, sz = np.asarray(model.sens)[0]
+    eta = trj.eta[0]
+    phi, th = eta[:, 3], eta[:, 4]
+    z_sensor = eta[:, 2] - sx * np.sin(th) + sy * np.cos(th) * np.sin(phi) + sz * np.cos(th) * np.cos(phi)
+    # bow_height = -(z_sensor + zeta)  ->  zeta = -bow_height - z_sensor
+    return -trj.sensors[0, :, 9] - z_sensor
+
+
+def metrics_from_trajectory(trj: Trajectory, *, warmup: float, bow_height_setpoint: float,
+                            speed_setpoint: float) -> dict[str, Any]:
+    """Seakeeping metrics of craft 0 of a trajectory over ``t >= warmup`` (see :data:`METRIC_KEYS`)."""
+    dt = trj.dt
+    k0 = min(int(round(warmup / dt)), max(0, trj.t.size - 64))
+    s = trj.sensors[0, k0:]
+    az = s[:, 6]
+    th = s[:, 1]
+    azr = rms(az)
+    f_acc = peak_frequency_hz(az, dt)
+    psi = np.unwrap(trj.eta[0, :, 5])
+    max_roll = float(np.abs(trj.eta[0, :, 3]).max())
+    max_pitch = float(np.abs(trj.eta[0, :, 4]).max())
+    min_speed = float(trj.nu[0, k0:, 0].min())
+    finite = bool(np.isfinite(trj.x).all())
+    hull = int(trj.hull_contact_events[0])
+    terminated = (hull > 0 or not finite or max_roll > TERMINATION["max_roll"]
+                  or max_pitch > TERMINATION["max_pitch"]
+                  or min_speed < TERMINATION["min_speed_ratio"] * speed_setpoint)
+    return {
+        "rms_accel_steering_mps2": azr,
+        "rms_accel_steering_ftps2": azr / FOOT,
+        "sig_accel_steering_g": 2.0 * azr / G,
+        "max_accel_steering_g": float(np.abs(az - az.mean()).max()) / G,
+        "accel_peak_hz": f_acc,
+        "rms_accel_fwd_mps2": rms(s[:, 7]),
+        "rms_accel_aft_mps2": rms(s[:, 8]),
+        "rms_accel_cg_mps2": rms(s[:, 5]),
+        "rms_pitch_deg": rms(th) / DEG,
+        "pitch_peak_hz": peak_frequency_hz(th, dt),
+        "mean_pitch_deg": float(th.mean()) / DEG,
+        "rms_roll_deg": float(np.sqrt(np.mean(s[:, 0] ** 2))) / DEG,
+        "rms_heave_m": rms(trj.eta[0, k0:, 2]),
+        "rms_height_error_m": float(np.sqrt(np.mean((s[:, 9] - bow_height_setpoint) ** 2))),
+        "min_foil_depth_m": float(trj.foil_min_depth[0, k0:].min()),
+        "min_keel_clearance_m": float(trj.keel_clearance[0, k0:].min()),
+        "broaches": int(trj.broach_events[0].sum()),
+        "hull_contacts": hull,
+        "heading_change_deg": float(psi[-1] - psi[0]) / DEG,
+        "surface_saturation_pct": 100.0 * float(trj.saturated[0, k0:, :4].any(axis=1).mean()),
+        "msi_2h_pct": msi_pct(azr, f_acc),
+        "mean_speed_kn": float(trj.nu[0, k0:, 0].mean()) / KNOT,
+        "terminated": bool(terminated),
+    }
+
+
+def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: str = "neumann",
+             sea_state: int | str | None = None, hs: float | None = None, wind_speed: float | None = None,
+             tp: float | None = None, wave_height: float | None = None, wave_length: float | None = None,
+             heading: float = 0.0, speed: float = 40.0 * KNOT, duration: float = 600.0, dt: float = 0.01,
+             control_dt: float = 0.05, seed: int = 1, acs_tuning: str = "default", turn_rate: float | None = None,
+             turn_start: float = 10.0, warmup: float = 10.0, craft: CraftParams | CraftModel | None = None,
+             n_components: int = 200, sensor_noise_seed: bool = True) -> EvalResult:
+    """Fly one controller through one sea and measure it (all arguments SI).
+
+    Args:
+        controller: ``"acs"``, ``"none"`` (trim controls held) or the path of a saved SB3 model.
+        sea: Generator: ``calm``, ``regular``, ``shaped_noise`` or ``spectral``.
+        spectrum: Spectrum name for the random seas.
+        sea_state: Sea-state preset (default ``"upper-4"`` when no other selector is given).
+        hs: Significant wave height [m] (instead of ``sea_state``).
+        wind_speed: Neumann wind speed [m/s] (instead of ``sea_state``).
+        tp: Modal period [s] for two-parameter spectra.
+        wave_height: Regular wave height [m].
+        wave_length: Regular wave length [m].
+        heading: Wave heading relative to the course [rad] (0 = head sea).
+        speed: Speed (trim and set-point) [m/s].
+        duration: Flight time [s].
+        dt: Physics step [s].
+        control_dt: Controller period [s] (0.05 = 20 Hz).
+        seed: Seed of the sea and of the sensor noise (independent streams).
+        acs_tuning: ``"default"`` or ``"paper"``.
+        turn_rate: Helm yaw-rate command [rad/s] held from ``turn_start`` on (None = straight).
+        turn_start: Time the helm is put over [s].
+        warmup: Start of the statistics window [s].
+        craft: Craft (default REF-70).
+        n_components: Components of the spectral sea.
+        sensor_noise_seed: Draw sensor noise from the seeded stream (no effect when the craft's
+            sensor noise is zero, the REF-70 default).
+
+    Returns:
+        The :class:`EvalResult`.
+
+    Raises:
+        ValueError: naming the bad argument.
+    """
+    check_choice("sea", sea, GENERATORS)
+    check_choice("acs_tuning", acs_tuning, TUNINGS)
+    check_range("duration", duration, 1.0, 1e5, unit="s")
+    check_range("dt", dt, 1e-4, 0.05, unit="s")
+    check_range("control_dt", control_dt, dt, 1.0, unit="s")
+    check_range("speed", speed, 5.0, 30.0, unit="m/s")
+    check_range("heading", heading, -2 * math.pi, 2 * math.pi, unit="rad")
+    check_range("warmup", warmup, 0.0, duration, unit="s")
+    if not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    if turn_rate is not None:
+        check_range("turn_rate", turn_rate, -0.5, 0.5, unit="rad/s")
+    if sea == "regular":
+        if wave_height is None or wave_length is None:
+            raise ValueError("the regular sea needs wave_height and wave_length")
+        check_range("wave_height", wave_height, 0.0, 20.0, lo_open=True, unit="m")
+        check_range("wave_length", wave_length, 1.0, 2000.0, unit="m")
+    if not isinstance(controller, str):
+        raise ValueError(f"controller must be a string, got {controller!r}")
+    model = craft if isinstance(craft, CraftModel) else build_model(ref70() if craft is None else craft)
+    tr = trim(model, speed=speed)
+    ss = np.random.SeedSequence(int(seed))
+    sea_rng, noise_rng = (np.random.default_rng(s) for s in ss.spawn(2))
+    spec = None
+    if sea in ("shaped_noise", "spectral"):
+        spec = make_spectrum_from_selectors(spectrum, sea_state=sea_state, hs=hs, wind_speed=wind_speed, tp=tp)
+    sea_obj = make_sea(sea, rng=sea_rng, speed=speed, heading=heading, spectrum=spec, wave_height=wave_height,
+                       wave_length=wave_length, dt=dt, n_components=n_components)
+    yaw: float | Callable[[float], float] = 0.0
+    if turn_rate is not None:
+        r_c = float(turn_rate)
+
+        def yaw(t: float) -> float:
+            return r_c if t >= turn_start else 0.0
+
+    policy = load_controller(controller, model, tuning=acs_tuning, tr=tr, dt=control_dt, yaw_rate=yaw)
+    holder: dict[str, Any] = {"state": None}
+
+    def command(t: float, measured: np.ndarray, core) -> np.ndarray:
+        u, holder["state"] = policy.command(t, measured, core.x, holder["state"])
+        return u
+
+    cmd_arg = None if controller == "none" else command
+    trj = simulate(model, sea_obj, cmd_arg, duration, dt, initial=tr, control_dt=control_dt,
+                   rng=noise_rng if sensor_noise_seed else None)
+    h_set = getattr(policy, "bow_height", None)
+    if h_set is None:
+        from .acs_policy import trim_bow_height
+
+        h_set = trim_bow_height(model, tr)
+    m = metrics_from_trajectory(trj, warmup=warmup, bow_height_setpoint=h_set, speed_setpoint=tr.speed)
+    meta = {
+        "controller": controller,
+        "acs_tuning": acs_tuning if controller == "acs" else None,
+        "sea": sea,
+        "spectrum": spec.kind if spec is not None else None,
+        "sea_state": (None if spec is None else (sea_state if sea_state is not None
+                                                 else ("upper-4" if hs is None and wind_speed is None else None))),
+        "hs_m": spec.hs if spec is not None else None,
+        "wind_speed_kn": (spec.wind_speed / KNOT) if spec is not None and spec.kind == "neumann" else None,
+        "wave_height_ft": None if wave_height is None else wave_height / FOOT,
+        "wave_length_ft": None if wave_length is None else wave_length / FOOT,
+        "heading_deg": heading / DEG,
+        "speed_kn": speed / KNOT,
+        "duration_s": float(trj.t[-1] - trj.t[0]),
+        "seed": int(seed),
+        "turn_rate_dps": None if turn_rate is None else turn_rate / DEG,
+        "warmup_s": warmup,
+        "dt_s": dt,
+        "control_dt_s": control_dt,
+    }
+    if turn_rate is not None:
+        k1 = int(round(turn_start / dt))
+        m["max_bank_deg"] = float(np.abs(trj.eta[0, k1:, 3]).max()) / DEG
+        m["mean_bank_deg"] = float(trj.eta[0, k1:, 3].mean()) / DEG
+        m["rms_rudder_deg"] = float(np.sqrt(np.mean(trj.delta[0, k1:, 3] ** 2))) / DEG
+        m["max_rudder_deg"] = float(np.abs(trj.delta[0, k1:, 3]).max()) / DEG
+        m["rudder_range_deg"] = float(np.ptp(trj.delta[0, k1:, 3])) / DEG
+    metrics = {**meta, **m}
+    return EvalResult(metrics=metrics, trajectory=trj, bow_height_setpoint=float(h_set), warmup=warmup,
+                      sea_elevation_bow=_sea_elevation_bow(model, trj))

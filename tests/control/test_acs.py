@@ -1,0 +1,159 @@
+import math
+
+import numpy as np
+import pytest
+
+from hydrofoil_env.constants import DEG, G
+from hydrofoil_env.control import acs
+from hydrofoil_env.control.acs import (
+    K_IH,
+    K_IR,
+    NS_ACS,
+    AcsParams,
+    acs_command,
+    acs_params,
+    acs_reset,
+    bank_command,
+)
+from hydrofoil_env.craft.layout import SENSOR_NAMES
+
+TRIM = np.array([-0.0027, -0.0027, -0.0005, 0.0, 0.76])
+U = 20.5778
+H0 = 4.3
+
+
+def level(n=1, **over):
+    y = np.zeros((n, 11))
+    y[:, SENSOR_NAMES.index("bow_height")] = H0
+    y[:, SENSOR_NAMES.index("speed")] = U
+    for k, v in over.items():
+        y[:, SENSOR_NAMES.index(k)] = v
+    return y
+
+
+def test_sensor_columns_match_sensor_names():
+    cols = (acs.M_PHI, acs.M_THETA, acs.M_P, acs.M_Q, acs.M_R, acs.M_AZ_CG, acs.M_AZ_STEER, acs.M_AZ_FWD,
+            acs.M_AZ_AFT, acs.M_BOW, acs.M_SPEED)
+    assert cols == tuple(range(len(SENSOR_NAMES)))
+    assert SENSOR_NAMES[acs.M_BOW] == "bow_height" and SENSOR_NAMES[acs.M_AZ_STEER] == "az_steering"
+
+
+def test_params_tunings_and_errors(ref_model):
+    d = acs_params(ref_model)
+    p = acs_params(ref_model, tuning="paper")
+    assert d.tuning == "default" and p.tuning == "paper"
+    assert p.k_theta < d.k_theta  # the paper tuning has the softer pitch loop
+    assert d.flap_limit == pytest.approx(15 * DEG) and d.rudder_limit == pytest.approx(10 * DEG)
+    assert d.sensor_x == pytest.approx(10.0)
+    with pytest.raises(ValueError, match="tuning"):
+        acs_params(ref_model, tuning="stiff")
+    with pytest.raises(ValueError, match="k_h"):
+        AcsParams(k_h=-1.0)
+    with pytest.raises(ValueError, match="model_or_params"):
+        acs_params(3.0)
+
+
+def test_reset_shape_and_errors():
+    p = acs_params()
+    s = acs_reset(p, TRIM)
+    assert s.shape == (1, NS_ACS)
+    assert acs_reset(p, np.repeat(TRIM[None], 4, 0)).shape == (4, NS_ACS)
+    with pytest.raises(ValueError, match="trim_command"):
+        acs_reset(p, np.zeros(4))
+
+
+def test_at_trim_the_command_is_the_trim_and_inputs_are_not_mutated():
+    p = acs_params()
+    s = acs_reset(p, TRIM)
+    y = level()
+    sp = np.array([H0, 0.0, U])
+    copies = (s.copy(), y.copy(), sp.copy())
+    u, s2 = acs_command(p, s, y, sp, 0.05)
+    np.testing.assert_allclose(u[0], TRIM, atol=1e-12)
+    for a, b in zip((s, y, sp), copies, strict=True):
+        np.testing.assert_array_equal(a, b)
+    assert s2 is not s
+
+
+def test_bad_shapes_name_the_argument():
+    p = acs_params()
+    s = acs_reset(p, TRIM)
+    with pytest.raises(ValueError, match="measured"):
+        acs_command(p, s, np.zeros((1, 10)), np.array([H0, 0, U]), 0.05)
+    with pytest.raises(ValueError, match="setpoint"):
+        acs_command(p, s, level(), np.array([H0, 0]), 0.05)
+    with pytest.raises(ValueError, match="dt"):
+        acs_command(p, s, level(), np.array([H0, 0, U]), 0.0)
+    with pytest.raises(ValueError, match="state"):
+        acs_command(p, s[:, :5], level(), np.array([H0, 0, U]), 0.05)
+
+
+def test_symmetric_inputs_give_no_roll_or_yaw_command():
+    p = acs_params()
+    rng = np.random.default_rng(0)
+    s = acs_reset(p, np.repeat(TRIM[None], 8, 0))
+    for _ in range(50):
+        y = level(8, theta=rng.normal(0, 0.02, 8), q=rng.normal(0, 0.05, 8), az_cg=rng.normal(0, 1, 8),
+                  bow_height=H0 + rng.normal(0, 0.5, 8))
+        u, s = acs_command(p, s, y, np.array([H0, 0.0, U]), 0.05)
+        np.testing.assert_array_equal(u[:, 0], u[:, 1])
+        np.testing.assert_array_equal(u[:, 3], 0.0)
+
+
+def test_limits_respected_for_wild_inputs():
+    p = acs_params()
+    rng = np.random.default_rng(1)
+    s = acs_reset(p, np.repeat(TRIM[None], 16, 0))
+    for _ in range(100):
+        y = rng.normal(0, 5, (16, 11))
+        u, s = acs_command(p, s, y, np.array([H0, rng.normal(0, 1), U]), 0.05)
+        assert np.all(np.abs(u[:, :3]) <= p.flap_limit + 1e-15)
+        assert np.all(np.abs(u[:, 3]) <= p.rudder_limit + 1e-15)
+        assert np.all((u[:, 4] >= 0) & (u[:, 4] <= 1))
+        assert np.isfinite(s).all()
+
+
+def test_anti_windup_freezes_integrators_in_saturation():
+    p = acs_params()
+    s = acs_reset(p, TRIM)
+    sp = np.array([H0, 0.3, U])  # large helm, no yaw response: rudder saturates
+    y = level(bow_height=H0 - 3.0)  # craft far too low: flaps saturate trailing edge down
+    for _ in range(400):
+        u, s = acs_command(p, s, y, sp, 0.05)
+    assert u[0, 0] == pytest.approx(p.flap_limit) and u[0, 3] == pytest.approx(p.rudder_limit)
+    assert abs(s[0, K_IR] * p.k_ri) <= p.ir_limit + 1e-12
+    assert abs(s[0, K_IH] * p.k_hi) <= p.ih_limit + 1e-12
+    # on release, the command comes off the limit within a few samples (no wound-up integral)
+    y2 = level()
+    sp2 = np.array([H0, 0.0, U])
+    for _ in range(5):
+        u, s = acs_command(p, s, y2, sp2, 0.05)
+    assert abs(u[0, 3]) < p.rudder_limit
+
+
+def test_coordinated_turn_bank_command():
+    r = np.array([0.05, -0.08, 0.0])
+    np.testing.assert_allclose(bank_command(np.full(3, U), r), np.arctan(U * r / G))
+    p = acs_params()
+    # in the steady coordinated turn (phi = atan(U r / g), r = r_c) the roll channel commands nothing
+    phi_c = math.atan(U * 0.05 / G)
+    s = acs_reset(p, TRIM)
+    u, _ = acs_command(p, s, level(phi=phi_c, r=0.05), np.array([H0, 0.05, U]), 0.05)
+    assert u[0, 0] == pytest.approx(u[0, 1], abs=1e-12)
+    # banked less than coordinated: port flap up-lift (port +) rolls to starboard
+    u, _ = acs_command(p, s, level(phi=0.0, r=0.05), np.array([H0, 0.05, U]), 0.05)
+    assert u[0, 0] > u[0, 1]
+
+
+def test_batch_equals_single_rows():
+    p = acs_params(tuning="paper")
+    rng = np.random.default_rng(2)
+    ys = [level(1, theta=rng.normal(0, 0.02), phi=rng.normal(0, 0.05), bow_height=H0 + rng.normal(0, 0.3))
+          for _ in range(3)]
+    sb = acs_reset(p, np.repeat(TRIM[None], 3, 0))
+    ss = [acs_reset(p, TRIM) for _ in range(3)]
+    for _ in range(10):
+        ub, sb = acs_command(p, sb, np.vstack(ys), np.array([H0, 0.02, U]), 0.05)
+        for i in range(3):
+            ui, ss[i] = acs_command(p, ss[i], ys[i], np.array([H0, 0.02, U]), 0.05)
+            np.testing.assert_allclose(ub[i], ui[0], rtol=0, atol=1e-15)
