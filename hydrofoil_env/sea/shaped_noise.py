@@ -62,7 +62,10 @@ Method here:
 
 Validity: constant speed and heading (the filters are fitted to one encounter spectrum); use the
 spectral sea for manoeuvres. ``check_motion`` enforces this. Surf-riding (C + U cos psi near 0)
-makes eq 16 singular and is refused.
+makes eq 16 singular and is refused. Eq 16 with one celerity (the paper's "position-stationary"
+approximation) is exact only at the peak frequency: a component of celerity C_i is displaced by
+l / (C_i + U cos psi) instead of l / (C + U cos psi), so the foil-to-sensor coherence of the real
+sea (which falls off with separation) is replaced by a pure delay.
 """
 
 from __future__ import annotations
@@ -701,6 +704,18 @@ MIN_EXTEND = 256
 """The streaming table grows by at least this many samples per extension (amortises per-craft calls)."""
 
 
+@dataclass(slots=True, kw_only=True)
+class _Stream:
+    """Mutable streaming state of :meth:`ShapedNoiseSea.core_view_until` (private to one sea)."""
+
+    gens: list[np.random.Generator]  # one noise stream per craft
+    x: list[np.ndarray]  # state of sample J per craft
+    table: np.ndarray  # (n, J - j0, 3) retained samples j0 .. J-1
+    j0: int = 0  # global index of table sample 0
+    J: int = 0  # samples generated so far
+    t_prev: float = 0.0  # largest t_end served [s]
+
+
 class ShapedNoiseSea:
     """The paper's random sea: white noise shaped by fitted encounter-spectrum filters (eqs 11-16).
 
@@ -929,39 +944,34 @@ class ShapedNoiseSea:
         dt = self.dt
         if self._stream is None:
             gens = self._streams()
-            if self.fit is None:
-                xs = None
-            else:
-                xs = [self._start(g) for g in gens]
-            self._stream = {"gens": gens, "x": xs, "j0": 0, "J": 0,
-                            "table": np.zeros((self.n, 0, 3)), "t_prev": 0.0}
+            xs = [] if self.fit is None else [self._start(g) for g in gens]
+            self._stream = _Stream(gens=gens, x=xs, table=np.zeros((self.n, 0, 3)))
         st = self._stream
-        t_from = st["t_prev"] if t_start is None else check_range("t_start", t_start, 0.0, t_end)
+        t_from = st.t_prev if t_start is None else check_range("t_start", t_start, 0.0, t_end)
         # Global sample j sits at time (j - n_hist) dt; the view needs up to t_end (+1 for interpolation)
         # and, from t_from on, back to the largest delay (2 delay0 over the extent).
         j_end = int(math.ceil(t_end / dt - 1e-9)) + self.n_hist + 2
         j_keep = max(0, int(math.floor((t_from - 2.0 * self.delay0) / dt)) + self.n_hist - 1)
-        if j_keep < st["j0"]:
+        if j_keep < st.j0:
             raise ValueError(f"t_start = {t_from:g} s is earlier than the retained table allows")
-        parts = [st["table"][:, j_keep - st["j0"] :]]
-        if j_end > st["J"]:
-            new = max(j_end - st["J"], MIN_EXTEND)
+        table = st.table  # samples j0 .. J-1
+        if j_end > st.J:
+            new = max(j_end - st.J, MIN_EXTEND)
             block = np.zeros((self.n, new, 3))
-            if self.fit is not None:
-                for i, gen in enumerate(st["gens"]):
-                    block[i], st["x"][i] = self._advance(gen, st["x"][i], new)
-            parts.append(block)
-            st["J"] += new
-        st["table"] = np.ascontiguousarray(np.concatenate(parts, axis=1))
-        st["j0"] = j_keep
-        st["t_prev"] = max(st["t_prev"], t_end)
+            for i, gen in enumerate(st.gens if self.fit is not None else []):
+                block[i], st.x[i] = self._advance(gen, st.x[i], new)
+            table = np.concatenate((table, block), axis=1)
+            st.J += new
+        st.table = np.ascontiguousarray(table[:, j_keep - st.j0 :])
+        st.j0 = j_keep
+        st.t_prev = max(st.t_prev, t_end)
         n = self.n
         one = np.ones(n)
         k_c = 0.0 if self.fit is None else self.fit.k_c
         empty = np.zeros((n, 0))
         return SeaView(
-            MODE_TABLE, empty, empty, empty, empty, empty, st["table"],
-            one * (st["j0"] - self.n_hist) * dt, dt, one * self.delay0, one * self.cdx, one * self.cdy,
+            MODE_TABLE, empty, empty, empty, empty, empty, st.table,
+            one * (st.j0 - self.n_hist) * dt, dt, one * self.delay0, one * self.cdx, one * self.cdy,
             one * math.cos(self.chi), one * math.sin(self.chi), one * k_c, one * self.depth,
         )
 

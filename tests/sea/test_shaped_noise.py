@@ -208,6 +208,18 @@ def test_streaming_memory_stays_bounded(head_pair):
     assert view.t0[0] <= 2000.0 - 2 * sea.delay0
 
 
+def test_streaming_with_explicit_t_start(head_pair):
+    sea = head_pair(11)
+    rec = sea.generate(400.0, craft=None)
+    view = sea.core_view_until(330.0, t_start=300.0)  # jump ahead: earlier samples never kept
+    times = view.t0[0] + np.arange(view.table.shape[1]) * view.dt
+    assert times[0] <= 300.0 - 2 * sea.delay0 and times[0] > 290.0 and times[-1] >= 330.0
+    idx = np.rint(times / sea.dt).astype(int)
+    np.testing.assert_array_equal(view.table[:, :, 2], rec["w"][:, idx])
+    with pytest.raises(ValueError, match="t_start"):
+        sea.core_view_until(340.0, t_start=100.0)
+
+
 def test_eq16_delays(head_pair, fits):
     sea = head_pair(9)
     c = G / SEA.omega_peak
