@@ -28,7 +28,8 @@ Method here:
    pair, well conditioned), B = [0, 1] per block, poles parametrised by log natural frequency and
    logistic damping in (0.02, 0.98), so every pole is stable whatever the optimiser does.
    a. Elevation (the paper's "extremum-seeking" filter design, eq 15): ``n_pole_pairs`` pairs
-      fitted to S_e in dB, weighted toward the energetic band, with MINPACK Levenberg-Marquardt
+      (default: 4, raised to 6 or 8 only if the fit misses 0.5 dB / 5 deg) fitted to S_e in dB,
+      weighted toward the energetic band, with MINPACK Levenberg-Marquardt
       (``least_squares(method="lm")``, analytic Jacobian) from three deterministic starts (poles
       log-spaced over the 99 % band, one start with a pole at the spectral peak; C_h from the
       linear least-squares fit to the minimum-phase square root of S_e by the real cepstrum).
@@ -46,8 +47,9 @@ Method here:
 4. Fit quality is reported in :class:`ShapedNoiseFit` (dB errors over the 90 % bands, phase
    errors). Where the encounter spectrum has the following-sea fold (omega_e,max = g/(4 U |cos psi|)
    inside the energetic band: slow craft in following or quartering seas) S_e has an integrable
-   singularity and a cliff that no low-order rational filter follows; expect errors of 1-3 dB
-   there and prefer the spectral sea.
+   singularity and a cliff that a low-order rational filter follows only roughly: the automatic
+   order (6-8 pairs) usually holds 0.5 dB, but check ``fit.max_error_db`` (1-3 dB are possible)
+   and prefer the spectral sea there.
 5. Noise: continuous white noise of intensity q = pi (E[n(t) n(t')] = q delta(t - t')), so that
    the output variance (q / pi) int_0^inf |G|^2 d omega equals int_0^inf S d omega = m0 with
    |G|^2 = one-sided S per rad/s (the paper's "1.0 ft^2/rad/sec" white level, eq 15). Exact
@@ -580,8 +582,14 @@ def _band_mask(omega: np.ndarray, band: tuple[float, float]) -> np.ndarray:
     return (omega >= band[0]) & (omega <= band[1])
 
 
+AUTO_POLE_PAIRS = (4, 6, 8)
+"""Elevation pole pairs tried in turn by ``n_pole_pairs=None`` until the fit is within tolerance."""
+AUTO_TOLERANCE = (0.5, 5.0)
+"""Fit tolerance of the automatic order choice: max |dB error| and max phase error [deg]."""
+
+
 def fit_shaped_noise(
-    spectrum: WaveSpectrum, *, speed: float, heading: float, depth: float = 1.9, n_pole_pairs: int = 4
+    spectrum: WaveSpectrum, *, speed: float, heading: float, depth: float = 1.9, n_pole_pairs: int | None = None
 ) -> ShapedNoiseFit:
     """Fit the elevation and velocity shaping filters to the encounter spectra (eqs 13-15).
 
@@ -590,7 +598,9 @@ def fit_shaped_noise(
         speed: Craft speed U [m/s].
         heading: Wave heading psi [rad] (0 head sea, pi following sea).
         depth: Depth s0 of the velocity outputs [m].
-        n_pole_pairs: Complex pole pairs of the elevation filter.
+        n_pole_pairs: Complex pole pairs of the elevation filter, in [2, 8]; None: the first of
+            ``AUTO_POLE_PAIRS`` whose fit is within ``AUTO_TOLERANCE`` (else the best of them).
+            Three more pairs always serve the velocity rows.
 
     Returns:
         The fitted filters, scaled so that each output's stationary variance equals its target m0.
@@ -602,7 +612,22 @@ def fit_shaped_noise(
     speed = check_range("speed", speed, 0.0, 60.0, unit="m/s")
     heading = _wrap(check_finite("heading", heading))
     depth = check_range("depth", depth, 0.0, 50.0, unit="m")
-    n_pole_pairs = _check_int("n_pole_pairs", n_pole_pairs, 2, 8)
+    if n_pole_pairs is not None:
+        return _fit_once(spectrum, speed, heading, depth, _check_int("n_pole_pairs", n_pole_pairs, 2, 8))
+    best, score = None, math.inf
+    for p in AUTO_POLE_PAIRS:
+        fit = _fit_once(spectrum, speed, heading, depth, p)
+        s_db, s_ph = float(np.max(fit.max_error_db)), float(np.max(fit.phase_error_deg))
+        if s_db + s_ph / 10.0 < score:
+            best, score = fit, s_db + s_ph / 10.0
+        if s_db <= AUTO_TOLERANCE[0] and s_ph <= AUTO_TOLERANCE[1]:
+            break
+    return best  # type: ignore[return-value]
+
+
+def _fit_once(spectrum: WaveSpectrum, speed: float, heading: float, depth: float,
+              n_pole_pairs: int) -> ShapedNoiseFit:
+    """One fit with ``n_pole_pairs`` elevation pole pairs (see :func:`fit_shaped_noise`)."""
     # A wide grid first, to locate the band; then the fit grid on the 99 % band, extended.
     lo_w, hi_w = spectrum.omega_range(0.99999)
     dense = np.linspace(lo_w, hi_w, 4001)
@@ -761,7 +786,7 @@ class ShapedNoiseSea:
         depth: float = 1.9,
         n: int = 1,
         extent: float = 25.0,
-        n_pole_pairs: int = 4,
+        n_pole_pairs: int | None = None,
         course: float = 0.0,
         fit: ShapedNoiseFit | None = None,
     ) -> None:
@@ -776,7 +801,8 @@ class ShapedNoiseSea:
             depth: Depth s0 of the velocity outputs [m], in [0, 50].
             n: Number of craft, in [1, 100000].
             extent: Radius [m] around the CG within which all delays are >= 0, in [0, 1000].
-            n_pole_pairs: Elevation-filter pole pairs, in [2, 8].
+            n_pole_pairs: Elevation-filter pole pairs, in [2, 8]; None: automatic (see
+                :func:`fit_shaped_noise`).
             course: Craft course [rad] (earth direction of the wave travel is course + pi - psi).
             fit: A precomputed fit for the same spectrum, speed, heading and depth (skips fitting).
 
@@ -797,7 +823,8 @@ class ShapedNoiseSea:
         self.depth = check_range("depth", depth, 0.0, 50.0, unit="m")
         self.n = _check_int("n", n, 1, 100_000)
         self.extent = check_range("extent", extent, 0.0, 1000.0, unit="m")
-        n_pole_pairs = _check_int("n_pole_pairs", n_pole_pairs, 2, 8)
+        if n_pole_pairs is not None:
+            n_pole_pairs = _check_int("n_pole_pairs", n_pole_pairs, 2, 8)
         calm = spectrum.hs == 0.0
 
         # Eq 16 geometry.
@@ -1005,6 +1032,8 @@ class ShapedNoiseSea:
 
 __all__ = [
     "EncounterTargets",
+    "AUTO_POLE_PAIRS",
+    "AUTO_TOLERANCE",
     "MIN_EXTEND",
     "MIN_RELATIVE_CELERITY",
     "NOISE_INTENSITY",

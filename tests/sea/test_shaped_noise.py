@@ -300,6 +300,14 @@ def test_calm_sea_is_all_zeros():
     assert sea_at(*view, 2, 1.0, 0.0, 0.0, 1.0, 3.0, 1.0) == (0.0, 0.0, 0.0, -0.0)
 
 
+def test_automatic_order_near_the_following_sea_fold():
+    """10 kn following: omega_e,max = g / (4 U) = 0.48 rad/s cuts through the energetic band."""
+    fit = fit_shaped_noise(SEA, speed=10 * 0.514444, heading=math.pi)
+    assert fit.n_elevation_pairs > 4
+    assert np.all(fit.max_error_db < 0.5) and np.all(fit.phase_error_deg < 5.0)
+    assert fit.min_coherence < 1.0
+
+
 def test_zero_speed():
     sea = ShapedNoiseSea(SEA, speed=0.0, heading=1.0, rng=np.random.default_rng(0), dt=0.1, n_pole_pairs=3)
     assert np.all(sea.fit.max_error_db < 1.0) and np.all(sea.fit.phase_error_deg < 10.0)
