@@ -11,7 +11,7 @@ from scipy import linalg
 from hydrofoil_env.analysis.spectral import band_db_errors, band_phase_deg, cross_spectrum, welch_psd
 from hydrofoil_env.constants import G
 from hydrofoil_env.sea.core_view import MODE_TABLE, sea_at
-from hydrofoil_env.sea.encounter import band_holding, encounter_psd_hz
+from hydrofoil_env.sea.encounter import band_holding, encounter_psd_hz, encounter_roots
 from hydrofoil_env.sea.sea_states import resolve_spectrum
 from hydrofoil_env.sea.shaped_noise import (
     MIN_EXTEND,
@@ -155,8 +155,7 @@ def test_single_airy_component_phase_signs():
     omega, a, s0 = 0.8, 1.0, 1.9
     k = omega**2 / G
     t = np.linspace(0.0, 400.0, 40001)
-    dt = t[1] - t[0]
-    for chi, expected_w in ((math.pi, 90.0), (0.0, -90.0)):  # head sea: waves travel -x; following: +x
+    for chi, psi, expected_w in ((math.pi, 0.0, 90.0), (0.0, math.pi, -90.0)):  # chi = pi - psi
         x = SPEED * t
         phi = k * math.cos(chi) * x - omega * t
         zeta, u = a * np.cos(phi), a * omega * math.exp(-k * s0) * np.cos(phi)
@@ -166,7 +165,8 @@ def test_single_airy_component_phase_signs():
         ph = np.degrees(np.angle(np.sum(w * ref) / np.sum(zeta * ref)))
         assert _wrap_deg(ph - expected_w) == pytest.approx(0.0, abs=0.5)
         assert np.allclose(u / (omega * math.exp(-k * s0)), zeta)  # u in phase with zeta
-        assert dt > 0
+        ((root, _, sign),) = [r for r in encounter_roots(we, SPEED, psi) if abs(r[0] - omega) < 1e-9]
+        assert sign * 90.0 == expected_w  # encounter.py's branch sign agrees
 
 
 # ---- streaming core view and eq 16 -----------------------------------------------------------
