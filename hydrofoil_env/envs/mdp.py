@@ -154,11 +154,11 @@ _LIMITS = {
 }
 
 
-def _check_episode_value(name: str, v: object) -> object:
-    if name == "sea_state":
+def _check_episode_value(key: str, v: object, name: str | None = None) -> object:
+    if key == "sea_state":
         return _check_sea_state(v)
-    lo, hi, unit = _LIMITS[name]
-    return _check_value(name, v, lo, hi, unit)
+    lo, hi, unit = _LIMITS[key]
+    return _check_value(name or key, v, lo, hi, unit)
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -263,7 +263,7 @@ def merge_options(cfg: EnvConfig, options: dict[str, Any] | None, *, allow: tupl
             ep[k] = None
     for k in EPISODE_KEYS:
         if k in options and options[k] is not None:
-            ep[k] = _check_episode_value(f"options[{k!r}]" if k != "sea_state" else k, options[k])
+            ep[k] = _check_episode_value(k, options[k], f"options[{k!r}]")
     if ep.get("wind_speed_kn") is not None and cfg.spectrum not in ("neumann", "pierson_moskowitz"):
         raise ValueError(f"wind_speed_kn needs spectrum='neumann' or 'pierson_moskowitz', got {cfg.spectrum!r}")
     return ep
@@ -443,19 +443,16 @@ class Batch:
         self.scales = spaces.obs_scales(self.model)
         self.noise_rms = np.asarray(self.model.sensor_noise, dtype=float)
         self.weight = float(self.model.scal[P_MASS]) * G
-        ns = self.model.strip.shape[0]
         foil = self.model.foil_of_strip.astype(int)
-        self._foil_avg = np.zeros((ns, 3))
-        for k in range(3):
-            self._foil_avg[foil == k, k] = 1.0 / max(1, int((foil == k).sum()))
+        self._foil_strips = [np.flatnonzero(foil == k) + D_STRIP_H for k in range(3)]
         self._trims: dict[float, tuple[TrimResult, float]] = {}
         self._fits: dict[tuple, Any] = {}
         self._acs = None
         if cfg.control == "residual":
-            from ..control import acs as acs_mod
+            from ..control.acs import acs_command, acs_params, acs_reset
 
-            self._acs = acs_mod
-            self.acs_p = acs_mod.acs_params(self.model, tuning=cfg.acs_tuning)
+            self._acs = (acs_reset, acs_command)  # functions pickle by reference
+            self.acs_p = acs_params(self.model, tuning=cfg.acs_tuning)
         self.sea = SeaBatch(cfg.sea, n, cfg.n_components, cfg.physics_dt)
         tr, _ = self.trim_at(kn_to_mps(40.0))
         self.x = np.repeat(tr.state.x, n, axis=0)
@@ -473,6 +470,16 @@ class Batch:
         self.sn_speed = np.zeros(n)
 
     # ---- helpers -------------------------------------------------------------------------
+
+    def _foil_depth(self, diag: np.ndarray) -> np.ndarray:
+        """(n, 3) mean strip submergence of each foil [m] (explicit sums: identical for any batch size)."""
+        out = np.zeros((diag.shape[0], 3))
+        for k, cols in enumerate(self._foil_strips):
+            acc = np.zeros(diag.shape[0])
+            for c in cols:
+                acc = acc + diag[:, c]
+            out[:, k] = acc / max(1, cols.size)
+        return out
 
     def trim_at(self, speed: float) -> tuple[TrimResult, float]:
         """Trim at ``speed`` [m/s] (cached) and the calm-water bow-height reading there [m]."""
@@ -546,7 +553,7 @@ class Batch:
             self.episodes[i] = ep
             self.sea.set_row(i, sea, 0.0)
         if self._acs is not None:
-            s0 = self._acs.acs_reset(self.acs_p, self.u[rows])
+            s0 = self._acs[0](self.acs_p, self.u[rows])
             if self.acs_state is None:
                 self.acs_state = np.zeros((self.n, s0.shape[1]))
             self.acs_state[rows] = s0
@@ -571,7 +578,7 @@ class Batch:
             u[:, :4] = spaces.action_to_surfaces(action, self.limits)
             return u
         setpoint = np.stack([self.h_set, np.zeros(self.n), self.v_set], axis=1)
-        u, self.acs_state = self._acs.acs_command(self.acs_p, self.acs_state, self.measured, setpoint, cfg.dt)
+        u, self.acs_state = self._acs[1](self.acs_p, self.acs_state, self.measured, setpoint, cfg.dt)
         u = np.array(u, dtype=float)
         if cfg.residual_scale > 0.0:
             u[:, :4] = u[:, :4] + spaces.action_to_surfaces(action, self.limits, cfg.residual_scale)
@@ -609,7 +616,7 @@ class Batch:
 
         roll = self.x[:, IPHI]
         pitch = self.x[:, ITHETA]
-        depth = diag[:, D_STRIP_H:D_STRIP_H + self._foil_avg.shape[0]] @ self._foil_avg
+        depth = self._foil_depth(diag)
         capsize = (np.abs(roll) > MAX_ROLL) | (np.abs(pitch - self.theta0) > MAX_PITCH)
         hull_slam = (diag[:, D_KEEL_CLEAR] < -MAX_KEEL_IMMERSION) | (
             np.abs(diag[:, D_TAU_HULL + 2]) > MAX_HULL_LOAD * self.weight)
@@ -645,7 +652,7 @@ class Batch:
                        depth=None) -> dict[str, np.ndarray]:
         clean = diag[:, D_SENS:D_SENS + N_SENS]
         if depth is None:
-            depth = diag[:, D_STRIP_H:D_STRIP_H + self._foil_avg.shape[0]] @ self._foil_avg
+            depth = self._foil_depth(diag)
         return {
             "az_steering": clean[:, SENSOR_NAMES.index("az_steering")].copy(),
             "roll": x[:, IPHI].copy(),

@@ -1,0 +1,59 @@
+"""Residual mode with a zero action reproduces the ACS baseline run by ``simulate`` exactly."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from envhelpers import make
+
+from hydrofoil_env.control import acs_command, acs_params, acs_reset
+from hydrofoil_env.craft.layout import SENSOR_NAMES
+from hydrofoil_env.sim import simulate
+
+AZ = SENSOR_NAMES.index("az_steering")
+
+
+@pytest.mark.parametrize("kwargs", [dict(), dict(sea="regular", heading_deg=30.0, speed_kn=36.0),
+                                    dict(acs_tuning="paper", sea_state=5)], ids=["spectral", "regular", "paper"])
+def test_zero_residual_equals_simulate_with_acs(kwargs):
+    n_steps = 200  # 10 s at 20 Hz
+    env = make(control="residual", **kwargs)
+    env.reset(seed=11)
+    b = env.unwrapped.batch
+    view = b.sea.view  # the episode's sea realisation
+    tr, h_set = b.trim_at(b.v_set[0])
+    xs, az = [], []
+    for _ in range(n_steps):
+        _, _, term, trunc, info = env.step(np.zeros(4, np.float32))
+        assert not (term or trunc)
+        xs.append(b.x[0].copy())
+        az.append(info["az_steering"])
+
+    p = acs_params(b.model, tuning=kwargs.get("acs_tuning", "default"))
+    state = {"s": acs_reset(p, tr.command[None])}
+    setpoint = np.array([[h_set, 0.0, tr.speed]])
+
+    def acs(t, measured, st):
+        u, state["s"] = acs_command(p, state["s"], measured, setpoint, 0.05)
+        return u
+
+    traj = simulate(b.model, view, acs, duration=n_steps * 0.05, dt=0.01, initial=tr, control_dt=0.05)
+    # bit-identical states at every agent step, identical measured sensors
+    assert np.array_equal(np.array(xs), traj.x[0, 5::5])
+    assert np.array_equal(b.measured[0], traj.measured[0, -1])
+    az_sim = traj.measured[0, 5::5, AZ]
+    assert np.array_equal(np.array(az), az_sim)
+    assert np.sqrt(np.mean(np.square(az))) == np.sqrt(np.mean(np.square(az_sim)))
+
+
+def test_residual_action_changes_command():
+    env = make(control="residual", sea="calm")
+    env.reset(seed=0)
+    env.step(np.zeros(4, np.float32))
+    u0 = env.unwrapped.batch.u.copy()
+    env2 = make(control="residual", sea="calm")
+    env2.reset(seed=0)
+    env2.step(np.array([1.0, 0, 0, 0], np.float32))
+    u1 = env2.unwrapped.batch.u
+    lim = env.unwrapped.batch.limits[0]
+    assert u1[0, 0] - u0[0, 0] == pytest.approx(0.25 * lim)
