@@ -101,7 +101,8 @@ def main(argv: list[str] | None = None) -> int:
             except ImportError as exc:  # a sea generator not merged yet
                 row = {"sea": kind, "n": n, "physics_steps_per_s": float("nan"), "note": f"unavailable: {exc}"}
             rows.append(row)
-            print(f"{kind:<14}{n:>6}{row['physics_steps_per_s']:>18,.0f}{row.get('cpu_steps_per_s', float('nan')):>16,.0f}"
+            cpu = row.get("cpu_steps_per_s", float("nan"))
+            print(f"{kind:<14}{n:>6}{row['physics_steps_per_s']:>18,.0f}{cpu:>16,.0f}"
                   f"{row.get('steps', 0):>9}{row.get('wall_s', float('nan')):>9.2f}", flush=True)
     meta = {"python": sys.version.split()[0], "machine": platform.machine(), "cpus": os.cpu_count(),
             "load_avg_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else None}

@@ -22,12 +22,6 @@ import math
 from numba import njit
 
 from ..sea.core_view import MODE_COMPONENTS, sea_at
-
-try:  # the sea team's vectorised drop-in for components_point on row i (same numbers to ~1e-15)
-    from ..sea.spectral import components_point_fast_row as _fast_row
-except ImportError:  # pragma: no cover - older sea package
-    _fast_row = None
-_FAST_ROW_MIN = 8 if _fast_row is not None else 1 << 30
 from .actuators import servo_rate
 from .foils import froude_ratio, strip_coefficients, strip_force
 from .hull import station_force
@@ -116,7 +110,13 @@ from .model import (
 from .propulsion import thrust
 from .struts import strut_force
 
-__all__ = ["derivative", "sea_point", "sea_sample"]
+try:  # the sea team's vectorised drop-in for components_point on row i (same numbers to ~1e-15)
+    from ..sea.spectral import components_point_fast_row as _fast_row
+except ImportError:  # pragma: no cover - older sea package
+    _fast_row = None
+_FAST_ROW_MIN = 8 if _fast_row is not None else 1 << 30
+
+__all__ = ["derivative", "derivative_inline", "sea_point", "sea_sample"]
 
 
 @njit(cache=True, nogil=True)
@@ -197,8 +197,7 @@ def _accel_reading(r, dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g):
     return gbz - az - g
 
 
-@njit(cache=True, nogil=True)
-def derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full):
+def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full):
     """State derivative of craft ``i`` (writes ``xdot``, ``work`` and, if ``full``, ``diag``).
 
     Args:
@@ -503,3 +502,10 @@ def derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full):
         zeta, vn, ve, vd = sea_sample(sea, i, t, nx, ny, nz, bx, by)
         diag[D_SENS + 9] = -(nz + zeta)
         diag[D_SENS + 10] = uu
+
+
+derivative = njit(cache=True, nogil=True)(_derivative)
+"""Compiled :func:`_derivative` (called by ``evaluate`` and the tests)."""
+derivative_inline = njit(inline="always")(_derivative)
+"""The same function inlined at numba-IR level into its caller (the RK4 loop has one call site), which
+saves the ~0.3 us per call of passing ~20 array structs."""

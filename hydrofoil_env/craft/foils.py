@@ -96,11 +96,10 @@ def strip_coefficients(h, vx, vz, delta, ventilated, chord, a, inc, tau, cd0, in
     """
     alpha = math.atan2(vz, abs(vx))
     ae = alpha + inc + tau * delta - eps
-    cll = a * ae
-    v2 = vx * vx + vz * vz
-    r = h / chord
-    if r <= 0.0:
+    if h <= 0.0:
         return 0.0, cd0, ae
+    cll = a * ae
+    r = h / chord
     e = smoothstep(r / emerge)
     clv = vent_lift * cll
     if clv > clmax:
@@ -110,26 +109,24 @@ def strip_coefficients(h, vx, vz, delta, ventilated, chord, a, inc, tau, cd0, in
     cdv = cd0 + abs(clv * ae)
     if ventilated:
         return e * clv, cdv, ae
-    rr = r * r
-    clw = froude * (1.0 + 16.0 * rr) / (2.0 + 16.0 * rr) * cll
+    rr = 16.0 * r * r
+    clw = froude * (1.0 + rr) / (2.0 + rr) * cll
     if clw > clmax:
         clw = clmax
     elif clw < -clmax:
         clw = -clmax
     hb = 16.0 * h / bspan
-    sig = 1.0 / (1.0 + hb * hb)
-    d10 = delta / 0.17453292519943295
-    cdw = cd0 + flap_drag * d10 * d10 + clw * clw * indk * (1.0 + sig)
+    d10 = delta * 5.729577951308232  # delta / 10 deg
+    clw2 = clw * clw
+    cdw = cd0 + flap_drag * d10 * d10 + clw2 * indk * (1.0 + 1.0 / (1.0 + hb * hb))
+    v2 = vx * vx + vz * vz
     if wave_drag and v2 > 1e-6:
-        cdw += 0.5 * clw * clw * (g * chord / v2) * math.exp(-2.0 * g * h / v2)
+        gv = g / v2
+        cdw += 0.5 * clw2 * (gv * chord) * math.exp(-2.0 * gv * h)
     if r < prox:
         s = smoothstep(r / prox)
-        cl = s * clw + (1.0 - s) * clv
-        cd = s * cdw + (1.0 - s) * cdv
-    else:
-        cl = clw
-        cd = cdw
-    return e * cl, cd, ae
+        return e * (s * clw + (1.0 - s) * clv), s * cdw + (1.0 - s) * cdv, ae
+    return e * clw, cdw, ae
 
 
 @njit(inline="always")

@@ -26,7 +26,7 @@ import numpy as np
 from numba import njit
 
 from ..craft.actuators import servo_saturated
-from ..craft.dynamics import derivative
+from ..craft.dynamics import derivative_inline
 from ..craft.layout import (
     A_BROACH_COUNT,
     A_BROACH_NOW,
@@ -128,38 +128,52 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
     """Advance craft ``i`` by ``n_steps`` RK4 steps in place (``x``, ``aux``), optionally recording.
 
     When ``record`` is set, ``rec_x[s]``, ``rec_aux[s]`` and ``rec_diag[s]`` receive the state,
-    flags and diagnostics at the *start* of step s (time t0 + s dt).
+    flags and diagnostics at the *start* of step s (time t0 + s dt). With ``n_steps = 0`` and
+    ``record`` (and room for one record) it only evaluates: the state derivative goes to
+    ``rec_x[0]`` and the diagnostics to ``rec_diag[0]`` (one compiled copy of the derivative serves
+    both stepping and evaluation, which keeps the first-import compile time down).
     """
     nx = x.shape[0]
     ns = model.strip.shape[0]
-    k1 = np.empty(nx)
-    k2 = np.empty(nx)
-    k3 = np.empty(nx)
-    k4 = np.empty(nx)
+    ks = np.empty((4, nx))
     xs = np.empty(nx)
     work = np.empty(2 * ns + 7)
     diag = np.empty(43 + 2 * ns)
     h = 0.5 * dt
+    if n_steps == 0 and record and rec_x.shape[0] > 0:
+        # evaluation only: derivative into rec_x[0], diagnostics into rec_diag[0]; flags untouched
+        derivative_inline(model, sea, i, t0, x, u, aux, zb, rec_x[0], work, rec_diag[0], True)
+        return
     for s in range(n_steps):
         t = t0 + s * dt
-        derivative(model, sea, i, t, x, u, aux, zb, k1, work, diag, record)
-        if update_flags(model, x, u, aux, work):
-            derivative(model, sea, i, t, x, u, aux, zb, k1, work, diag, record)
-        if record:
-            rec_x[s, :] = x
-            rec_aux[s, :] = aux
-            rec_diag[s, :] = diag
+        stage = 0
+        checked = False
+        # one call site for the (inlined) derivative: stages 0-3, stage 0 again if a flag changed
+        while stage < 4:
+            if stage == 0:
+                for j in range(nx):
+                    xs[j] = x[j]
+                ts = t
+                full = record
+            else:
+                c = h if stage < 3 else dt
+                for j in range(nx):
+                    xs[j] = x[j] + c * ks[stage - 1, j]
+                ts = t + c
+                full = False
+            derivative_inline(model, sea, i, ts, xs, u, aux, zb, ks[stage], work, diag, full)
+            if stage == 0:
+                if not checked:
+                    checked = True
+                    if update_flags(model, x, u, aux, work):
+                        continue
+                if record:
+                    rec_x[s, :] = x
+                    rec_aux[s, :] = aux
+                    rec_diag[s, :] = diag
+            stage += 1
         for j in range(nx):
-            xs[j] = x[j] + h * k1[j]
-        derivative(model, sea, i, t + h, xs, u, aux, zb, k2, work, diag, False)
-        for j in range(nx):
-            xs[j] = x[j] + h * k2[j]
-        derivative(model, sea, i, t + h, xs, u, aux, zb, k3, work, diag, False)
-        for j in range(nx):
-            xs[j] = x[j] + dt * k3[j]
-        derivative(model, sea, i, t + dt, xs, u, aux, zb, k4, work, diag, False)
-        for j in range(nx):
-            x[j] = x[j] + (dt / 6.0) * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+            x[j] = x[j] + (dt / 6.0) * (ks[0, j] + 2.0 * ks[1, j] + 2.0 * ks[2, j] + ks[3, j])
 
 
 @njit(cache=True, nogil=True)
@@ -169,12 +183,15 @@ def _advance_serial(model, sea, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, r
                     rec_diag[i], record)
 
 
-@njit(cache=True, nogil=True)
-def _evaluate(model, sea, x, u, aux, t, zb, xdot, diag):
-    ns = model.strip.shape[0]
-    work = np.empty(2 * ns + 7)
-    for i in range(x.shape[0]):
-        derivative(model, sea, i, t[i], x[i], u[i], aux[i], zb[i], xdot[i], work, diag[i], True)
+def _writeable(sea: SeaView) -> SeaView:
+    """The view with read-only or non-contiguous fields copied.
+
+    Numba types such arrays differently, so they would compile the whole core a second time.
+    """
+    if all(not isinstance(f, np.ndarray) or (f.flags.writeable and f.flags.c_contiguous and f.dtype == float)
+           for f in sea):
+        return sea
+    return SeaView(*(np.array(f, dtype=float, order="C") if isinstance(f, np.ndarray) else f for f in sea))
 
 
 def _slice_view(sea: SeaView, a: int, b: int) -> SeaView:
@@ -197,7 +214,7 @@ def _check_sea(sea: SeaView, n: int) -> None:
 
 
 def _times(t: float | np.ndarray, n: int) -> np.ndarray:
-    tt = np.ascontiguousarray(np.broadcast_to(np.asarray(t, dtype=float), (n,)), dtype=float)
+    tt = np.array(np.broadcast_to(np.asarray(t, dtype=float), (n,)), dtype=float, order="C")
     if not np.isfinite(tt).all():
         raise ValueError(f"t must be finite, got {t!r}")
     return tt
@@ -236,11 +253,12 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
         aux = state.aux.copy()
     else:
         n = state.x.shape[0]
-        u = np.ascontiguousarray(np.broadcast_to(np.asarray(command, dtype=float), (n, 5)))
+        u = np.array(np.broadcast_to(np.asarray(command, dtype=float), (n, 5)), dtype=float, order="C")
         x = state.x.copy()
         aux = state.aux.copy()
     tt = _times(t, n)
-    zb = sea_bound(sea) if zeta_bound is None else np.ascontiguousarray(zeta_bound, dtype=float)
+    sea = _writeable(sea)
+    zb = sea_bound(sea) if zeta_bound is None else np.array(zeta_bound, dtype=float, order="C")
     lay = layout(model)
     m = int(n_steps) if record else 0
     rec_x = np.empty((n, m, lay.n_state))
@@ -286,9 +304,11 @@ def evaluate(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaV
     n = state.x.shape[0]
     u = validate_command(command, n)
     _check_sea(sea, n)
+    sea = _writeable(sea)
     lay = layout(model)
-    xdot = np.zeros((n, lay.n_state))
-    diag = np.zeros((n, lay.n_diag))
-    zb = sea_bound(sea) if zeta_bound is None else np.ascontiguousarray(zeta_bound, dtype=float)
-    _evaluate(model, sea, state.x, u, state.aux, _times(t, n), zb, xdot, diag)
-    return xdot, diag
+    xdot = np.zeros((n, 1, lay.n_state))
+    diag = np.zeros((n, 1, lay.n_diag))
+    zb = sea_bound(sea) if zeta_bound is None else np.array(zeta_bound, dtype=float, order="C")
+    _advance_serial(model, sea, state.x.copy(), u, state.aux.copy(), _times(t, n), 0.0, 0, zb, xdot,
+                    np.zeros((n, 1, lay.n_aux)), diag, True)
+    return xdot[:, 0], diag[:, 0]

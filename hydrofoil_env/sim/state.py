@@ -155,7 +155,7 @@ def validate_command(command: np.ndarray, n: int) -> np.ndarray:
         u = u[None, :]
     if u.ndim != 2 or u.shape[1] != N_CMD or u.shape[0] not in (1, n):
         raise ValueError(f"command must have shape (5,) or ({n}, 5), got {np.shape(command)}")
-    u = np.ascontiguousarray(np.broadcast_to(u, (n, N_CMD)), dtype=float)
+    u = np.array(np.broadcast_to(u, (n, N_CMD)), dtype=float, order="C")  # writeable: one numba signature
     bad = ~np.isfinite(u)
     if bad.any():
         i, j = np.argwhere(bad)[0]
