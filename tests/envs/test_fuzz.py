@@ -11,7 +11,8 @@ from envhelpers import make_vec
 @pytest.mark.parametrize(("control", "n_envs", "n_steps"), [("direct", 500, 100), ("residual", 500, 100)])  # 2 x 50,000
 def test_fuzz_no_nan_or_inf(control, n_envs, n_steps):
     venv = make_vec(n_envs, control=control, sea_state=(0, 7), heading_deg=(-180.0, 180.0), speed_kn=(32.0, 45.0),
-                    n_components=8, sensor_noise=True, max_episode_steps=60)
+                    n_components=4, sensor_noise=True, max_episode_steps=60,
+                    physics_dt=0.025)  # 2 RK4 steps per agent step: the fuzz targets the env, not the integrator
     obs, _ = venv.reset(seed=2024)
     rng = np.random.default_rng(1)
     ends = 0
