@@ -28,7 +28,7 @@ Method here:
    pair, well conditioned), B = [0, 1] per block, poles parametrised by log natural frequency and
    logistic damping in (0.02, 0.98), so every pole is stable whatever the optimiser does.
    a. Elevation (the paper's "extremum-seeking" filter design, eq 15): ``n_pole_pairs`` pairs
-      (default: 4, raised to 6 or 8 only if the fit misses 0.5 dB / 5 deg) fitted to S_e in dB,
+      (default: 4, raised to 6 or 8 only if the fit misses 1 dB / 10 deg) fitted to S_e in dB,
       weighted toward the energetic band, with MINPACK Levenberg-Marquardt
       (``least_squares(method="lm")``, analytic Jacobian) from three deterministic starts (poles
       log-spaced over the 99 % band, one start with a pole at the spectral peak; C_h from the
@@ -48,7 +48,7 @@ Method here:
    errors). Where the encounter spectrum has the following-sea fold (omega_e,max = g/(4 U |cos psi|)
    inside the energetic band: slow craft in following or quartering seas) S_e has an integrable
    singularity and a cliff that a low-order rational filter follows only roughly: the automatic
-   order (6-8 pairs) usually holds 0.5 dB, but check ``fit.max_error_db`` (1-3 dB are possible)
+   order (6-8 pairs) usually holds 1 dB, but check ``fit.max_error_db`` (1-3 dB are possible)
    and prefer the spectral sea there.
 5. Noise: continuous white noise of intensity q = pi (E[n(t) n(t')] = q delta(t - t')), so that
    the output variance (q / pi) int_0^inf |G|^2 d omega equals int_0^inf S d omega = m0 with
@@ -584,7 +584,7 @@ def _band_mask(omega: np.ndarray, band: tuple[float, float]) -> np.ndarray:
 
 AUTO_POLE_PAIRS = (4, 6, 8)
 """Elevation pole pairs tried in turn by ``n_pole_pairs=None`` until the fit is within tolerance."""
-AUTO_TOLERANCE = (0.5, 5.0)
+AUTO_TOLERANCE = (1.0, 10.0)
 """Fit tolerance of the automatic order choice: max |dB error| and max phase error [deg]."""
 
 

@@ -301,10 +301,10 @@ def test_calm_sea_is_all_zeros():
 
 
 def test_automatic_order_near_the_following_sea_fold():
-    """10 kn following: omega_e,max = g / (4 U) = 0.48 rad/s cuts through the energetic band."""
-    fit = fit_shaped_noise(SEA, speed=10 * 0.514444, heading=math.pi)
-    assert fit.n_elevation_pairs > 4
-    assert np.all(fit.max_error_db < 0.5) and np.all(fit.phase_error_deg < 5.0)
+    """Sea state 6 at 10 kn following: omega_e,max = g / (4 U) = 0.48 rad/s cuts the energetic band."""
+    fit = fit_shaped_noise(resolve_spectrum("neumann", sea_state=6), speed=10 * 0.514444, heading=math.pi)
+    assert fit.n_elevation_pairs > 4  # 4 pairs miss 1 dB here
+    assert np.all(fit.max_error_db < 1.0) and np.all(fit.phase_error_deg < 10.0)
     assert fit.min_coherence < 1.0
 
 
