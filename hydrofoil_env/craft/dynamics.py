@@ -80,6 +80,9 @@ from .model import (
     S_CD0,
     S_CHORD,
     S_FRONT,
+    S_HB16,
+    S_IA,
+    S_ICHORD,
     S_INC,
     S_INDK,
     S_PAIR,
@@ -259,6 +262,8 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full)
     k_first = 0.0
     n_first = 0.0
     y_first = 0.0
+    iprox = 1.0 / prox if prox > 0.0 else 0.0
+    iemerge = 1.0 / emerge
     fr_chord = -1.0
     fr = 1.0
     u2 = uu * uu
@@ -288,7 +293,8 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full)
         clt, cd, ae = strip_coefficients(h, vx, vz, delta, vent, chord, strip[k, S_A], strip[k, S_INC],
                                          strip[k, S_TAU], strip[k, S_CD0], strip[k, S_INDK], strip[k, S_BSPAN],
                                          eps if strip[k, S_REAR] > 0.5 else 0.0, clmax, fr, wave_drag,
-                                         flap_drag, vent_lift, prox, emerge, g)
+                                         flap_drag, vent_lift, prox, emerge, g, strip[k, S_ICHORD],
+                                         strip[k, S_HB16], iprox, iemerge)
         if lag > 0.0:
             cl = x[I_LIFT + k]
             vmag = math.sqrt(vx * vx + vz * vz)
@@ -298,7 +304,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full)
             cl = clt
             xdot[I_LIFT + k] = 0.0
         if strip[k, S_FRONT] > 0.5:
-            fsum += strip[k, S_WIDTH] * cl / strip[k, S_A]
+            fsum += strip[k, S_WIDTH] * cl * strip[k, S_IA]
             fw += strip[k, S_WIDTH]
         fx, fz = strip_force(0.5 * rho * chord * strip[k, S_WIDTH], vx, vz, cl, cd)
         X += fx

@@ -77,7 +77,8 @@ def depth_factor(h, chord, speed2, g, use_froude):
 
 @njit(inline="always")
 def strip_coefficients(h, vx, vz, delta, ventilated, chord, a, inc, tau, cd0, indk, bspan, eps,
-                       clmax, froude, wave_drag, flap_drag, vent_lift, prox, emerge, g):
+                       clmax, froude, wave_drag, flap_drag, vent_lift, prox, emerge, g,
+                       ichord=0.0, hb16=0.0, iprox=0.0, iemerge=0.0):
     """Lift and drag coefficients of one strip.
 
     Args:
@@ -90,17 +91,24 @@ def strip_coefficients(h, vx, vz, delta, ventilated, chord, a, inc, tau, cd0, in
         froude: Finite-Froude ratio F(Fn_c) of this strip (1 = off), see :func:`froude_ratio`.
         clmax, wave_drag, flap_drag, vent_lift, prox, emerge: HydroParams values.
         g: Gravity [m/s^2].
+        ichord, hb16, iprox, iemerge: Optional precomputed 1/chord, 16/bspan, 1/prox, 1/emerge
+            (0 = compute them here); they save divisions in the hot loop.
 
     Returns:
         (C_L target, C_D, alpha_eff [rad]).
     """
+    if ichord == 0.0:
+        ichord = 1.0 / chord
+        hb16 = 16.0 / bspan
+        iprox = 1.0 / prox if prox > 0.0 else 0.0
+        iemerge = 1.0 / emerge
     alpha = math.atan2(vz, abs(vx))
     ae = alpha + inc + tau * delta - eps
     if h <= 0.0:
         return 0.0, cd0, ae
     cll = a * ae
-    r = h / chord
-    e = smoothstep(r / emerge)
+    r = h * ichord
+    e = smoothstep(r * iemerge)
     clv = vent_lift * cll
     if clv > clmax:
         clv = clmax
@@ -115,7 +123,7 @@ def strip_coefficients(h, vx, vz, delta, ventilated, chord, a, inc, tau, cd0, in
         clw = clmax
     elif clw < -clmax:
         clw = -clmax
-    hb = 16.0 * h / bspan
+    hb = h * hb16
     d10 = delta * 5.729577951308232  # delta / 10 deg
     clw2 = clw * clw
     cdw = cd0 + flap_drag * d10 * d10 + clw2 * indk * (1.0 + 1.0 / (1.0 + hb * hb))
@@ -124,7 +132,7 @@ def strip_coefficients(h, vx, vz, delta, ventilated, chord, a, inc, tau, cd0, in
         gv = g / v2
         cdw += 0.5 * clw2 * (gv * chord) * math.exp(-2.0 * gv * h)
     if r < prox:
-        s = smoothstep(r / prox)
+        s = smoothstep(r * iprox)
         return e * (s * clw + (1.0 - s) * clv), s * cdw + (1.0 - s) * cdv, ae
     return e * clw, cdw, ae
 

@@ -23,8 +23,8 @@ __all__ = ["CraftModel", "build_model", "helmbold", "profile_cd0"]
 
 # strip columns
 S_X, S_Y, S_Z, S_CHORD, S_WIDTH, S_FOIL, S_ACT, S_A, S_INC, S_TAU = range(10)
-S_CD0, S_INDK, S_BSPAN, S_REAR, S_FRONT, S_MA, S_PAIR = range(10, 17)
-N_S_COLS = 17
+S_CD0, S_INDK, S_BSPAN, S_REAR, S_FRONT, S_MA, S_PAIR, S_ICHORD, S_HB16, S_IA = range(10, 20)
+N_S_COLS = 20
 # strut columns
 (T_X, T_Y, T_ZROOT, T_ZTIP, T_CHORD, T_THICK, T_ASPF, T_CPF, T_VBETA, T_REWET, T_VFAC, T_STEER,
  T_CD0, T_ZSAMPLE, T_PAIR) = range(15)
@@ -48,9 +48,10 @@ class CraftModel(NamedTuple):
     """Arrays of one craft design for the numba core (shared by all n craft of a batch).
 
     Attributes:
-        strip: (NS, 16) foil strips: quarter-chord position [m], chord, width [m], foil index,
+        strip: (NS, 20) foil strips: quarter-chord position [m], chord, width [m], foil index,
             actuator index, lift slope [1/rad], incidence [rad], flap effectiveness, C_D0,
-            1/(pi e A), effective span [m], rear-foil flag, front-foil flag, 2-D added mass [kg].
+            1/(pi e A), effective span [m], rear-foil flag, front-foil flag, 2-D added mass [kg],
+            mirror-pair flag, and the reciprocals 1/chord, 16/span, 1/lift slope.
         strut: (3, 14) struts (see ``T_*``).
         hull: (NH, 5) keel stations: x, keel z, length dx [m], half-beam [m], tan(deadrise).
         scal: (36,) scalars (see ``P_*``).
@@ -159,7 +160,8 @@ def build_model(params: CraftParams) -> CraftModel:
             y = f.y - 0.5 * f.span + (j + 0.5) * w
             ma = rho * math.pi * f.chord**2 / 4.0 * w
             rows.append([f.x, y, f.z, f.chord, w, k, f.actuator, a, f.incidence, f.flap_effectiveness, cd0,
-                         1.0 / (math.pi * f.oswald * ar), bspan, 1.0 - front, front, ma, 0.0])
+                         1.0 / (math.pi * f.oswald * ar), bspan, 1.0 - front, front, ma, 0.0,
+                         1.0 / f.chord, 16.0 / bspan, 1.0 / a])
     strip = _pair_rows(np.asarray(rows, dtype=float), S_Y, S_PAIR, (S_FOIL, S_ACT))
 
     trows = []
