@@ -55,8 +55,9 @@ def _figure(width: int, height: int):
 def draw(fig: Any, model: CraftModel, x: np.ndarray, view: SeaView, i: int, t: float, title: str = "") -> None:
     """Draw the side (x-z) and bow (y-z) views of craft row ``x`` (NX,) at time t into ``fig``."""
     fig.clear()
-    ax1 = fig.add_subplot(1, 2, 1)
-    ax2 = fig.add_subplot(1, 2, 2)
+    grid = fig.add_gridspec(1, 2, width_ratios=(2.5, 1.0), wspace=0.25)
+    ax1 = fig.add_subplot(grid[0])
+    ax2 = fig.add_subplot(grid[1])
     R = _rot(float(x[IPHI]), float(x[ITHETA]), float(x[IPSI]))
     pos = np.array([x[IX], x[IY], x[IZ]])
 
@@ -92,7 +93,7 @@ def draw(fig: Any, model: CraftModel, x: np.ndarray, view: SeaView, i: int, t: f
         foil = world(np.array([[xb + 0.6, 0.0, zb], [xb - 0.6, 0.0, zb]]))
         ax1.plot(*side(foil), color="#de2d26", lw=4.0, zorder=4)
     ax1.set_xlim(-25, 25)
-    ax1.set_ylim(-8, 5)
+    ax1.set_ylim(-8, 8)
     ax1.set_aspect("equal")
     ax1.set_title("side view (bow right)")
     ax1.set_xlabel("along course [m]")
@@ -116,15 +117,15 @@ def draw(fig: Any, model: CraftModel, x: np.ndarray, view: SeaView, i: int, t: f
         p = world(np.array([[strip[k, S_X], strip[k, S_Y], strip[k, S_Z]]]))
         ax2.plot(*front(p), "s", color="#de2d26", ms=3, zorder=4)
     ax2.set_xlim(-10, 10)
-    ax2.set_ylim(-8, 5)
+    ax2.set_ylim(-8, 8)
     ax2.set_aspect("equal")
     ax2.set_title("bow view (starboard right)")
     ax2.set_xlabel("across course [m]")
     fig.suptitle(title or f"t = {t:.2f} s")
 
 
-def render_frame(model: CraftModel, x: np.ndarray, view: SeaView, i: int, t: float, *, width: int = 800,
-                 height: int = 360, title: str = "") -> np.ndarray:
+def render_frame(model: CraftModel, x: np.ndarray, view: SeaView, i: int, t: float, *, width: int = 960,
+                 height: int = 400, title: str = "") -> np.ndarray:
     """One RGB frame (height, width, 3) uint8 of craft row ``x`` (NX,) in sea row i at time t [s]."""
     fig = _figure(width, height)
     draw(fig, model, x, view, i, t, title)
@@ -139,7 +140,7 @@ class HumanViewer:
         import matplotlib.pyplot as plt
 
         self._plt = plt
-        self._fig = plt.figure(figsize=(8.0, 3.6))
+        self._fig = plt.figure(figsize=(9.6, 4.0))
 
     def show(self, model: CraftModel, x: np.ndarray, view: SeaView, i: int, t: float, fps: float) -> None:
         """Redraw and pause for one frame."""
