@@ -1,0 +1,373 @@
+"""``hydrofoil-superpose``: linear superposition against the random-sea simulation (paper Figs 8-10).
+
+Example::
+
+    hydrofoil-superpose --controller acs --sea-state upper-4 --heading-deg 0 --speed-kn 40 --seed 1 \
+        --json OUT.json --plots DIR
+
+Steps. (1) The random-sea run goes through :func:`baselines.evaluate.evaluate`, so it is the same
+flight as ``hydrofoil-eval`` (shaped-noise sea by default, ACS at 20 Hz, 10 s warm-up). (2) The
+discrete method flies all the regular-wave runs in one batched ``simulate`` call with the same
+controller (:func:`hydrofoil_env.analysis.superposition.discrete_method`). (3) The cross-spectral
+H1 and coherence come from the random run. (4) Each discrete point and the cross-spectral curve
+are compared with the simulated response spectrum, in dB (see
+:mod:`hydrofoil_env.analysis.superposition` for the analysis bandwidth and the flags).
+
+JSON: ``{"meta": {...}, "responses": {NAME: {"unit", "points": [{"f_hz", "predicted_db",
+"simulated_db", "error_db", "coherence", "broached", ...}], "max_abs_error_db_below_1hz", ...}},
+"broaching": {...}}``. Spectral levels are in dB re 1 SI unit^2/Hz; the PNGs use the paper's
+display units (ft/s^2, deg, ft).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from typing import Any
+
+import numpy as np
+
+from hydrofoil_env.analysis import superposition as sp
+from hydrofoil_env.constants import DEG, FOOT, KNOT
+from hydrofoil_env.control.acs import TUNINGS
+from hydrofoil_env.craft.model import build_model
+from hydrofoil_env.craft.params import ref70
+from hydrofoil_env.sea.factory import make_spectrum_from_selectors
+from hydrofoil_env.sea.sea_states import sea_state_names
+from hydrofoil_env.sim.trim import trim
+from hydrofoil_env.validation import check_choice, check_range
+
+from .evaluate import evaluate, load_controller
+
+__all__ = ["FIGURES", "build_parser", "main", "plot_superposition", "superpose", "table"]
+
+FIGURES = {"az_aft": "fig8_aft_accel", "az_fwd": "fig9_fwd_accel", "pitch": "fig10_pitch",
+           "az_steering": "superpose_steering_accel", "heave": "superpose_heave", "roll": "superpose_roll"}
+"""PNG file stem per response (the paper's Figs 8-10 first)."""
+
+_DISPLAY = {"m/s^2": (1.0 / FOOT, "ft/s^2"), "rad": (1.0 / DEG, "deg"), "m": (1.0 / FOOT, "ft")}
+"""SI -> display factor and unit label, per SI unit (edge conversion only)."""
+
+
+def _progress(total: int, enabled: bool):
+    if not enabled:
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover
+        return None
+    return tqdm(total=total, desc="hydrofoil-superpose", unit="stage", file=sys.stderr)
+
+
+def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str = "shaped_noise",
+              spectrum: str = "neumann", sea_state: str | int | None = "upper-4", hs: float | None = None,
+              heading: float = 0.0, speed: float = 40.0 * KNOT, seed: int = 1, duration: float = 600.0,
+              warmup: float = 10.0, dt: float = 0.01, control_dt: float = 0.05, f_hz: np.ndarray | None = None,
+              max_amplitude: float = 0.15, max_steepness: float = 1.0 / 40.0, linearity_ratio: float | None = 0.5,
+              segment_s: float = 60.0, band_octaves: float = 1.0 / 6.0, coherence_threshold: float = 0.9,
+              energy_floor_db: float = 30.0,
+              wave_psd: str = "target", settle_s: float | None = None, progress: bool = False) -> dict[str, Any]:
+    """Run the whole comparison (all arguments SI) and return the JSON-able result plus the arrays.
+
+    Args:
+        controller: ``acs``, ``none`` or the path of a saved SB3 model.
+        acs_tuning: ACS gain set.
+        sea: Random sea generator (``shaped_noise``: the paper's; or ``spectral``).
+        spectrum: Spectrum name.
+        sea_state: Sea-state preset (or None with ``hs``).
+        hs: Significant wave height [m].
+        heading: Wave heading [rad] (|psi| <= 90 deg for the discrete method).
+        speed: Speed [m/s].
+        seed: Seed of the random sea.
+        duration: Random-sea record [s].
+        warmup: Excluded start of the random record [s].
+        dt: Physics step [s].
+        control_dt: Controller period [s].
+        f_hz: Discrete encounter frequencies [Hz] (default 16 log-spaced from 0.1 to 2 Hz).
+        max_amplitude: Regular-wave amplitude cap [m].
+        max_steepness: Regular-wave steepness cap H / lambda [-].
+        linearity_ratio: Amplitude ratio of the linearity-check batch (None = off).
+        segment_s: Welch segment [s].
+        band_octaves: Analysis bandwidth around each point [octaves].
+        coherence_threshold: Coherence threshold of the flags [-].
+        energy_floor_db: Points where the wave spectrum is this far below its peak are flagged
+            ``low_wave_energy`` and left out of the headline errors [dB].
+        wave_psd: ``target`` (the sea's encounter spectrum, the paper's method) or ``measured``.
+        settle_s: Transient time of the regular-wave runs [s] (default max(30 s, 3 lowest periods)).
+        progress: Show a progress bar on stderr.
+
+    Returns:
+        dict with ``json`` (the JSON document) and ``discrete``, ``continuous``, ``s_e``,
+        ``points`` (the analysis objects, for plots).
+    """
+    check_choice("wave_psd", wave_psd, ("target", "measured"))
+    check_choice("acs_tuning", acs_tuning, TUNINGS)
+    check_range("heading", heading, -0.5 * math.pi, 0.5 * math.pi, unit="rad")
+    check_range("duration", duration, 4.0 * segment_s, 1e5, unit="s")
+    check_range("warmup", warmup, 0.0, duration - 2.0 * segment_s, unit="s")
+    f = sp.default_frequencies() if f_hz is None else np.asarray(f_hz, dtype=float)
+    if f.ndim != 1 or f.size < 1 or not np.all(np.isfinite(f)) or np.any(f <= 0) or np.any(f > 10.0):
+        raise ValueError(f"f_hz must be a 1-D array of encounter frequencies in (0, 10] Hz, got {f_hz!r}")
+    started = time.perf_counter()
+    bar = _progress(3, progress)
+    spec = make_spectrum_from_selectors(spectrum, sea_state=sea_state, hs=hs)
+    run = evaluate(controller, sea=sea, spectrum=spectrum, sea_state=sea_state, hs=hs, heading=heading, speed=speed,
+                   duration=duration, dt=dt, control_dt=control_dt, seed=seed, acs_tuning=acs_tuning, warmup=warmup)
+    if bar is not None:
+        bar.update(1)
+    model = build_model(ref70())
+    tr = trim(model, speed=speed)
+    ctrl = None if controller == "none" else load_controller(controller, model, tuning=acs_tuning, tr=tr,
+                                                             dt=control_dt, yaw_rate=0.0)
+    amp = sp.sine_amplitudes(f, speed, heading, max_amplitude=max_amplitude, max_steepness=max_steepness)
+    disc = sp.discrete_method(model, tr, ctrl, f, speed=speed, heading=heading, amplitude=amp, dt=dt,
+                              control_dt=control_dt, linearity_ratio=linearity_ratio, settle_s=settle_s)
+    if bar is not None:
+        bar.update(1)
+    rec = sp.record_from_trajectory(model, run.trajectory).since(warmup)
+    cont = sp.continuous_method(rec, segment_s=segment_s)
+    s_e = sp.wave_psd(spec, cont, speed=speed, heading=heading, kind=wave_psd)
+    points = sp.compare(disc, cont, s_e, band_octaves=band_octaves, coherence_threshold=coherence_threshold,
+                        energy_floor_db=energy_floor_db)
+    summary = sp.summarise(points, coherence_threshold=coherence_threshold)
+    if bar is not None:
+        bar.update(1)
+        bar.close()
+    m = run.metrics
+    lam = [sp.encounter_wave(float(fi), speed, heading)[1] for fi in f]
+    doc = {
+        "meta": {
+            "controller": controller, "acs_tuning": acs_tuning if controller == "acs" else None, "sea": sea,
+            "spectrum": spectrum, "sea_state": sea_state, "hs_m": spec.hs, "heading_deg": heading / DEG,
+            "speed_kn": speed / KNOT, "seed": seed, "duration_s": duration, "warmup_s": warmup, "dt_s": dt,
+            "control_dt_s": control_dt, "segment_s": segment_s, "band_octaves": band_octaves,
+            "coherence_threshold": coherence_threshold, "energy_floor_db": energy_floor_db, "wave_psd": wave_psd,
+            "linearity_ratio": linearity_ratio,
+            "discrete_f_hz": f.tolist(), "discrete_amplitude_m": amp.tolist(), "discrete_wave_length_m": lam,
+            "wall_time_s": time.perf_counter() - started,
+            "db_reference": "dB re 1 SI unit^2/Hz (m/s^2, rad, m)",
+        },
+        "random_sea": {
+            "rms": cont.rms, "broach_events_per_foil": cont.broach_events.tolist(),
+            "terminated": bool(m.get("terminated")), "hull_contacts": int(m.get("hull_contacts", 0)),
+            "rms_accel_steering_ftps2": m.get("rms_accel_steering_ftps2"), "rms_pitch_deg": m.get("rms_pitch_deg"),
+        },
+        "broaching": {
+            "random_sea_broached": bool(cont.broach_events.sum() > 0),
+            "random_sea_broach_events_per_foil": cont.broach_events.tolist(),
+            "regular_broached_f_hz": [float(fi) for fi, b in zip(f, disc.broached, strict=True) if b],
+            "flagged_f_hz": {k: [p["f_hz"] for p in v["points"] if p["broached"]] for k, v in summary.items()},
+        },
+        "responses": summary,
+    }
+    return {"json": _jsonable(doc), "discrete": disc, "continuous": cont, "s_e": s_e, "points": points}
+
+
+def _jsonable(x: Any) -> Any:
+    """NaN/inf -> None, numpy scalars/arrays -> Python (strict JSON)."""
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _jsonable(x.tolist())
+    if isinstance(x, (np.bool_, bool)):
+        return bool(x)
+    if isinstance(x, (np.integer, int)):
+        return int(x)
+    if isinstance(x, (np.floating, float)):
+        v = float(x)
+        return v if math.isfinite(v) else None
+    return x
+
+
+def table(doc: dict[str, Any]) -> str:
+    """Human table: per response the headline errors, then every point."""
+    lines = []
+    r = doc["responses"]
+    lines.append(f"{'response':<12} {'max|err|<1Hz':>12} {'(all)':>7} {'broached':>9} {'H1-disc coh>0.9':>16} "
+                 f"{'n<1Hz':>6} {'flag':>5}")
+
+    def fmt(v: float | None, w: int = 7) -> str:
+        return f"{v:{w}.2f}" if v is not None else f"{'-':>{w}}"
+
+    for name, s in r.items():
+        lines.append(f"{name:<12} {fmt(s['max_abs_error_db_below_1hz'], 12)} {fmt(s['max_abs_error_db_below_1hz_all'])}"
+                     f" {fmt(s['max_abs_error_db_broached'], 9)} {fmt(s['max_abs_h1_vs_discrete_db_coherent'], 16)}"
+                     f" {s['n_points_below_1hz']:>6} {s['n_broached']:>5}")
+    lines.append("")
+    names = list(r)
+    lines.append("f [Hz]  " + " ".join(f"{n:>17}" for n in names)
+                 + "   (error dB / coherence; * broached, ~ wave spectrum < -30 dB of its peak)")
+    for i, p0 in enumerate(r[names[0]]["points"]):
+        cells = []
+        for n in names:
+            p = r[n]["points"][i]
+            e = "   -  " if p["error_db"] is None else f"{p['error_db']:+6.2f}"
+            mark = "*" if p["broached"] else ("~" if p["low_wave_energy"] else " ")
+            cells.append(f"{e} / {p['coherence']:.2f}{mark}".rjust(17))
+        lines.append(f"{p0['f_hz']:6.3f}  " + " ".join(cells))
+    b = doc["broaching"]
+    lines.append("")
+    lines.append("random-sea broach onsets per foil (fwd port, fwd stbd, aft): "
+                 f"{b['random_sea_broach_events_per_foil']}; regular runs broached at "
+                 f"{b['regular_broached_f_hz'] or 'none'} Hz")
+    rs = doc.get("random_sea", {})
+    if rs.get("terminated"):
+        lines.append(f"WARNING: the random-sea flight was lost (terminated; {rs.get('hull_contacts')} hull contacts): "
+                     "its spectra are not those of foilborne flight and the comparison is not meaningful")
+    return "\n".join(lines)
+
+
+def plot_superposition(result: dict[str, Any], out_dir: str, *, f_max_hz: float = 2.5) -> list[str]:
+    """PNGs in the style of the paper's Figs 8-10: simulated spectrum, discrete points, cross-spectral curve.
+
+    Each figure: the random-sea response PSD (line), the discrete predicted points (circles; red
+    crosses where flagged ``broached``), the cross-spectral prediction |H1|^2 S_e (dashed), and the
+    coherence below. Display units (ft/s^2, deg, ft) are converted here, at the edge.
+
+    Returns:
+        The written paths.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    os.makedirs(out_dir, exist_ok=True)
+    cont, disc, s_e, points = result["continuous"], result["discrete"], result["s_e"], result["points"]
+    meta = result["json"]["meta"]
+    f = cont.f_hz
+    sel = (f > 0) & (f <= f_max_hz)
+    paths = []
+    for name, pts in points.items():
+        unit = sp.RESPONSES[name]
+        k, label = _DISPLAY[unit]
+        if cont.rms[name] <= 0.0:
+            continue
+        fig, (ax, axc) = plt.subplots(2, 1, figsize=(7.0, 6.0), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
+        ax.semilogy(f[sel], k**2 * cont.psd_response[name][sel], "k-", lw=1.2, label="simulated (random sea)")
+        ax.semilogy(f[sel], k**2 * (np.abs(cont.H[name][sel]) ** 2 * s_e[sel]), "b--", lw=1.0,
+                    label=r"cross-spectral $|H_1|^2 S_e$")
+        for p in pts:
+            if p.predicted_db is None:
+                continue
+            v = k**2 * 10.0 ** (p.predicted_db / 10.0)
+            if p.broached:
+                ax.plot(p.f_hz, v, "rx", ms=9, mew=2)
+            else:
+                ax.plot(p.f_hz, v, "o", mfc="white", mec="tab:green", ms=7, mew=1.5)
+        ax.plot([], [], "o", mfc="white", mec="tab:green", ms=7, mew=1.5, label="discrete (regular waves)")
+        ax.plot([], [], "rx", ms=9, mew=2, label="discrete, broached")
+        ax.axvline(1.0, color="0.6", lw=0.8, ls=":")
+        ax.set_ylabel(f"spectral density [({label})$^2$/Hz]")
+        ax.set_title(f"{name}: {meta['controller']}, {meta['sea_state']}, {meta['speed_kn']:.0f} kn, "
+                     f"heading {meta['heading_deg']:.0f} deg, seed {meta['seed']}")
+        ax.legend(fontsize=8, loc="best")
+        ax.grid(True, which="both", alpha=0.3)
+        axc.plot(f[sel], cont.coherence[name][sel], "k-", lw=1.0)
+        axc.axhline(meta["coherence_threshold"], color="r", lw=0.8, ls="--")
+        axc.set_ylim(0, 1.05)
+        axc.set_ylabel(r"coherence $\gamma^2$")
+        axc.set_xlabel("encounter frequency [Hz]")
+        axc.grid(True, alpha=0.3)
+        fig.tight_layout()
+        path = os.path.join(out_dir, f"{FIGURES.get(name, name)}.png")
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
+    _ = disc
+    return paths
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Argument parser (units in the option names)."""
+    p = argparse.ArgumentParser(
+        prog="hydrofoil-superpose",
+        description="Linear superposition (paper Figs 8-10): regular-wave transfer functions and the cross-spectral "
+        "H1 of a random-sea run, each giving |H|^2 S_e, compared in dB with the simulated response spectrum.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument("--controller", default="acs", help="acs, none (trim held) or the path of a saved SB3 model")
+    p.add_argument("--acs-tuning", default="default", choices=list(TUNINGS), help="ACS gain set")
+    p.add_argument("--sea", default="shaped_noise", choices=["shaped_noise", "spectral"], help="random sea")
+    p.add_argument("--spectrum", default="neumann", help="wave spectrum")
+    p.add_argument("--sea-state", default="upper-4", help=f"preset: {', '.join(sea_state_names())}")
+    p.add_argument("--hs-m", type=float, default=None, help="significant wave height [m] (instead of --sea-state)")
+    p.add_argument("--heading-deg", type=float, default=0.0, help="wave heading, 0 = head sea (|.| <= 90)")
+    p.add_argument("--speed-kn", type=float, default=40.0, help="speed [kn]")
+    p.add_argument("--seed", type=int, default=1, help="random seed")
+    p.add_argument("--duration-s", type=float, default=600.0, help="random-sea record length [s]")
+    p.add_argument("--warmup-s", type=float, default=10.0, help="excluded start of the random record [s]")
+    p.add_argument("--frequencies-hz", type=float, nargs="+", default=None,
+                   help="discrete encounter frequencies [Hz] (default 16 log-spaced 0.1-2 Hz)")
+    p.add_argument("--wave-height-ft", type=float, default=1.0, help="largest regular-wave height [ft]")
+    p.add_argument("--max-steepness", type=float, default=1.0 / 40.0, help="largest regular-wave H / lambda")
+    p.add_argument("--settle-s", type=float, default=None,
+                   help="transient time of the regular-wave runs [s] (default max(30, 3 lowest periods))")
+    p.add_argument("--no-linearity-check", action="store_true", help="skip the half-amplitude batch")
+    p.add_argument("--segment-s", type=float, default=60.0, help="Welch segment [s]")
+    p.add_argument("--band-octaves", type=float, default=1.0 / 6.0, help="analysis bandwidth per point [octaves]")
+    p.add_argument("--coherence-threshold", type=float, default=0.9, help="low-coherence flag threshold")
+    p.add_argument("--wave-psd", default="target", choices=["target", "measured"],
+                   help="wave spectrum in the prediction: the sea's encounter spectrum or the recorded one")
+    p.add_argument("--json", default=None, help="write the results here")
+    p.add_argument("--plots", default=None, help="write the PNGs (Figs 8-10 style) into this folder")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console entry point."""
+    p = build_parser()
+    a = p.parse_args(argv)
+    checks = [
+        ("--speed-kn", a.speed_kn, 10.0, 58.0), ("--heading-deg", a.heading_deg, -90.0, 90.0),
+        ("--duration-s", a.duration_s, 4.0 * a.segment_s if math.isfinite(a.segment_s) else 60.0, 1e5),
+        ("--segment-s", a.segment_s, 5.0, 1e4), ("--wave-height-ft", a.wave_height_ft, 0.01, 20.0),
+        ("--max-steepness", a.max_steepness, 1e-4, 1.0 / 7.0), ("--band-octaves", a.band_octaves, 0.0, 2.0),
+        ("--coherence-threshold", a.coherence_threshold, 0.0, 1.0), ("--seed", a.seed, 0, 2**63),
+    ]
+    for name, v, lo, hi in checks:
+        if not (math.isfinite(v) and lo <= v <= hi):
+            p.error(f"{name} must be in [{lo:g}, {hi:g}], got {v}")
+    if not (0.0 <= a.warmup_s <= a.duration_s - 2.0 * a.segment_s):
+        p.error(f"--warmup-s must be in [0, duration - 2 segments], got {a.warmup_s}")
+    if a.settle_s is not None and not (math.isfinite(a.settle_s) and 0.0 <= a.settle_s <= 1e4):
+        p.error(f"--settle-s must be in [0, 1e4] s, got {a.settle_s}")
+    if a.frequencies_hz is not None and not all(math.isfinite(x) and 0.0 < x <= 10.0 for x in a.frequencies_hz):
+        p.error(f"--frequencies-hz must be in (0, 10] Hz, got {a.frequencies_hz}")
+    if a.controller not in ("acs", "none") and not (os.path.exists(a.controller)
+                                                     or os.path.exists(a.controller + ".zip")):
+        p.error(f"--controller must be acs, none or the path of a saved SB3 model, got {a.controller!r}")
+    sea_state = None if a.hs_m is not None else a.sea_state
+    if sea_state is not None and sea_state not in sea_state_names():
+        p.error(f"--sea-state must be one of {', '.join(sea_state_names())}, got {sea_state!r}")
+    try:
+        res = superpose(a.controller, acs_tuning=a.acs_tuning, sea=a.sea, spectrum=a.spectrum, sea_state=sea_state,
+                        hs=a.hs_m, heading=a.heading_deg * DEG, speed=a.speed_kn * KNOT, seed=a.seed,
+                        duration=a.duration_s, warmup=a.warmup_s,
+                        f_hz=None if a.frequencies_hz is None else np.asarray(a.frequencies_hz),
+                        max_amplitude=0.5 * a.wave_height_ft * FOOT, max_steepness=a.max_steepness,
+                        linearity_ratio=None if a.no_linearity_check else 0.5, segment_s=a.segment_s,
+                        band_octaves=a.band_octaves, coherence_threshold=a.coherence_threshold,
+                        wave_psd=a.wave_psd, settle_s=a.settle_s, progress=not a.no_progress)
+    except ValueError as exc:
+        p.error(str(exc))
+    doc = res["json"]
+    print(table(doc))
+    if a.plots:
+        for path in plot_superposition(res, a.plots):
+            print(f"wrote {path}", file=sys.stderr)
+    if a.json:
+        with open(a.json, "w") as fh:
+            json.dump(doc, fh, indent=2)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
