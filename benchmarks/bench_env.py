@@ -71,6 +71,31 @@ def vector_steps_per_s(n_envs: int, seconds: float, seed: int) -> tuple[float, f
     return k * n_envs / (time.perf_counter() - t0), t_reset
 
 
+def core_only_steps_per_s(n_envs: int, seconds: float, seed: int) -> float:
+    """Craft-steps/s of the bare core path of one agent step (advance 5 RK4 steps + evaluate), same sea."""
+    from hydrofoil_env.envs.hydrofoil_vector import HydrofoilVectorEnv
+    from hydrofoil_env.sim.core import advance, evaluate
+    from hydrofoil_env.sim.state import CoreState
+
+    venv = HydrofoilVectorEnv(n_envs)
+    venv.reset(seed=seed)
+    b = venv.batch
+    cfg = b.cfg
+    st = CoreState(b.x, b.aux)
+    u = b.u
+    k = 0
+    t0 = time.perf_counter()
+    while True:
+        t = np.full(n_envs, k * cfg.dt)
+        st = advance(b.model, st, u, b.sea.view, t, cfg.physics_dt, cfg.n_substeps, zeta_bound=b.sea.zb,
+                     validate=False)
+        evaluate(b.model, st, u, b.sea.view, t + cfg.dt, zeta_bound=b.sea.zb)
+        k += 1
+        if k >= 2 and time.perf_counter() - t0 >= seconds:
+            break
+    return k * n_envs / (time.perf_counter() - t0)
+
+
 def ppo_env_fraction(seed: int, total_timesteps: int) -> dict:
     """Fraction of PPO ``learn`` wall time spent in the env (8 envs, SB3 PPO defaults but n_steps=256)."""
     from stable_baselines3 import PPO
@@ -116,11 +141,13 @@ def main(argv: list[str] | None = None) -> int:
     res["single_env_steps_per_s"] = steps_per_s(gym.make(ENV_ID), args.seconds, args.seed)
     res["pendulum_steps_per_s"] = steps_per_s(gym.make("Pendulum-v1"), args.seconds, args.seed, min_steps=1000)
     res["single_vs_pendulum"] = res["single_env_steps_per_s"] / res["pendulum_steps_per_s"]
+    res["core_only_n1_steps_per_s"] = core_only_steps_per_s(1, args.seconds, args.seed)
     res["vector"] = []
     for n in args.sizes:
         print(f"vector N = {n} ...", file=sys.stderr)
         sps, t_reset = vector_steps_per_s(n, args.seconds, args.seed)
-        res["vector"].append({"n": n, "env_steps_per_s": sps, "reset_s": t_reset})
+        core = core_only_steps_per_s(n, min(args.seconds, 2.0), args.seed) if n == max(args.sizes) else None
+        res["vector"].append({"n": n, "env_steps_per_s": sps, "reset_s": t_reset, "core_only_steps_per_s": core})
     print("PPO ...", file=sys.stderr)
     res.update(ppo_env_fraction(args.seed, args.ppo_timesteps))
 
@@ -128,9 +155,12 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'single env steps/s (default kwargs)':<40} {res['single_env_steps_per_s']:>14.1f}")
     print(f"{'Pendulum-v1 steps/s':<40} {res['pendulum_steps_per_s']:>14.1f}")
     print(f"{'single / Pendulum':<40} {res['single_vs_pendulum']:>14.4f} {'>= 0.25':>16}")
+    print(f"{'  core alone (advance + evaluate), n = 1':<40} {res['core_only_n1_steps_per_s']:>14.1f}")
     for row in res["vector"]:
         tgt = ">= 100000" if row["n"] == 4096 else ""
         print(f"{'vector env-steps/s, N = ' + str(row['n']):<40} {row['env_steps_per_s']:>14.1f} {tgt:>16}")
+        if row["core_only_steps_per_s"] is not None:
+            print(f"{'  core alone, N = ' + str(row['n']):<40} {row['core_only_steps_per_s']:>14.1f}")
     print(f"{'PPO env time fraction (8 envs)':<40} {res['ppo_env_time_fraction']:>14.3f} {'<= 0.10':>16}")
     if args.json:
         with open(args.json, "w") as f:

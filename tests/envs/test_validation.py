@@ -24,13 +24,21 @@ from envhelpers import ENV_ID, make, make_vec
     (dict(reward_weights={"comfortt": 1.0}), "unknown keys"),
     (dict(reward_weights={"comfort": -1.0}), "comfort"),
     (dict(sensor_noise="yes"), "sensor_noise"),
-    (dict(render_mode="ascii"), "render_mode"),
     (dict(n_components=0), "n_components"),
     (dict(spectrum="ittc", wind_speed_kn=20.0), "wind_speed_kn"),
 ])
 def test_invalid_kwargs(kwargs, match):
     with pytest.raises(ValueError, match=match):
         gym.make(ENV_ID, **kwargs)
+
+
+def test_invalid_render_mode():
+    from hydrofoil_env.envs import HydrofoilEnv, HydrofoilVectorEnv
+
+    with pytest.raises(ValueError, match="render_mode"):
+        HydrofoilEnv(render_mode="ascii")
+    with pytest.raises(ValueError, match="render_mode"):
+        HydrofoilVectorEnv(2, render_mode="human")
 
 
 def test_unknown_kwarg_names_it():
