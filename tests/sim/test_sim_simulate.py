@@ -112,3 +112,18 @@ def test_variable_nozzle_option():
     ts = trim(m, speed=17.0)
     ts0 = trim(build_model(ref70()), speed=17.0)
     assert ts.command[4] < ts0.command[4]  # more thrust off design
+
+
+def test_simulate_accepts_sea_objects(model, trimmed):
+    sea_states = pytest.importorskip("hydrofoil_env.sea.sea_states")
+    spectral = pytest.importorskip("hydrofoil_env.sea.spectral")
+    spec = sea_states.resolve_spectrum("neumann", sea_state="upper-4")
+    sp = spectral.SpectralSea(spec, heading=0.0, rng=np.random.default_rng(1), n=2, n_components=40)
+    traj = simulate(model, sp, None, 2.0, 0.01, initial=trimmed)
+    assert traj.x.shape[0] == 2 and np.isfinite(traj.x).all()
+    assert traj.foil_depth.std() > 0.01  # the sea really moves the surface over the foils
+    shaped = pytest.importorskip("hydrofoil_env.sea.shaped_noise")
+    sn = shaped.ShapedNoiseSea(spec, speed=trimmed.speed, heading=0.0, rng=np.random.default_rng(2), dt=0.01,
+                               depth=1.9, n=1)
+    traj = simulate(model, sn, None, 2.0, 0.01, initial=trimmed)
+    assert np.isfinite(traj.x).all() and traj.foil_depth.std() > 0.01
