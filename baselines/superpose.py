@@ -70,7 +70,8 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
               max_amplitude: float = 0.15, max_steepness: float = 1.0 / 40.0, linearity_ratio: float | None = 0.5,
               segment_s: float = 60.0, band_octaves: float = 1.0 / 6.0, coherence_threshold: float = 0.9,
               energy_floor_db: float = 30.0,
-              wave_psd: str = "target", settle_s: float | None = None, progress: bool = False) -> dict[str, Any]:
+              wave_psd: str = "target", settle_s: float | None = None, refine_peaks: int = 0,
+              progress: bool = False) -> dict[str, Any]:
     """Run the whole comparison (all arguments SI) and return the JSON-able result plus the arrays.
 
     Args:
@@ -98,6 +99,9 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
             ``low_wave_energy`` and left out of the headline errors [dB].
         wave_psd: ``target`` (the sea's encounter spectrum, the paper's method) or ``measured``.
         settle_s: Transient time of the regular-wave runs [s] (default max(30 s, 3 lowest periods)).
+        refine_peaks: Add discrete points at this many peaks per response of the cross-spectral
+            prediction below 1 Hz (:func:`~hydrofoil_env.analysis.superposition.peak_frequencies`;
+            the fix for the paper's Fig 10 limitation). 0 = the paper's fixed points only.
         progress: Show a progress bar on stderr.
 
     Returns:
@@ -119,7 +123,15 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
                    duration=duration, dt=dt, control_dt=control_dt, seed=seed, acs_tuning=acs_tuning, warmup=warmup)
     if bar is not None:
         bar.update(1)
-    model = build_model(ref70())
+    model = build_model(ref70())  # the craft evaluate() flew
+    rec = sp.record_from_trajectory(model, run.trajectory).since(warmup)
+    cont = sp.continuous_method(rec, segment_s=segment_s)
+    s_e = sp.wave_psd(spec, cont, speed=speed, heading=heading, kind=wave_psd)
+    added = np.zeros(0)
+    if refine_peaks:
+        added = sp.peak_frequencies(cont, s_e, n_peaks=refine_peaks, coherence_threshold=coherence_threshold)
+        added = np.array([x for x in added if np.min(np.abs(np.log(f / x))) > 0.03])
+        f = np.sort(np.concatenate([f, added]))
     tr = trim(model, speed=speed)
     ctrl = None if controller == "none" else load_controller(controller, model, tuning=acs_tuning, tr=tr,
                                                              dt=control_dt, yaw_rate=0.0)
@@ -128,9 +140,6 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
                               control_dt=control_dt, linearity_ratio=linearity_ratio, settle_s=settle_s)
     if bar is not None:
         bar.update(1)
-    rec = sp.record_from_trajectory(model, run.trajectory).since(warmup)
-    cont = sp.continuous_method(rec, segment_s=segment_s)
-    s_e = sp.wave_psd(spec, cont, speed=speed, heading=heading, kind=wave_psd)
     points = sp.compare(disc, cont, s_e, band_octaves=band_octaves, coherence_threshold=coherence_threshold,
                         energy_floor_db=energy_floor_db)
     summary = sp.summarise(points, coherence_threshold=coherence_threshold)
@@ -147,7 +156,8 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
             "control_dt_s": control_dt, "segment_s": segment_s, "band_octaves": band_octaves,
             "coherence_threshold": coherence_threshold, "energy_floor_db": energy_floor_db, "wave_psd": wave_psd,
             "linearity_ratio": linearity_ratio,
-            "discrete_f_hz": f.tolist(), "discrete_amplitude_m": amp.tolist(), "discrete_wave_length_m": lam,
+            "discrete_f_hz": f.tolist(), "refined_f_hz": added.tolist(), "discrete_amplitude_m": amp.tolist(),
+            "discrete_wave_length_m": lam,
             "wall_time_s": time.perf_counter() - started,
             "db_reference": "dB re 1 SI unit^2/Hz (m/s^2, rad, m)",
         },
@@ -309,6 +319,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-steepness", type=float, default=1.0 / 40.0, help="largest regular-wave H / lambda")
     p.add_argument("--settle-s", type=float, default=None,
                    help="transient time of the regular-wave runs [s] (default max(30, 3 lowest periods))")
+    p.add_argument("--refine-peaks", type=int, default=0,
+                   help="add discrete points at this many cross-spectral peaks per response below 1 Hz")
     p.add_argument("--no-linearity-check", action="store_true", help="skip the half-amplitude batch")
     p.add_argument("--segment-s", type=float, default=60.0, help="Welch segment [s]")
     p.add_argument("--band-octaves", type=float, default=1.0 / 6.0, help="analysis bandwidth per point [octaves]")
@@ -331,6 +343,7 @@ def main(argv: list[str] | None = None) -> int:
         ("--segment-s", a.segment_s, 5.0, 1e4), ("--wave-height-ft", a.wave_height_ft, 0.01, 20.0),
         ("--max-steepness", a.max_steepness, 1e-4, 1.0 / 7.0), ("--band-octaves", a.band_octaves, 0.0, 2.0),
         ("--coherence-threshold", a.coherence_threshold, 0.0, 1.0), ("--seed", a.seed, 0, 2**63),
+        ("--refine-peaks", a.refine_peaks, 0, 10),
     ]
     for name, v, lo, hi in checks:
         if not (math.isfinite(v) and lo <= v <= hi):
@@ -355,7 +368,8 @@ def main(argv: list[str] | None = None) -> int:
                         max_amplitude=0.5 * a.wave_height_ft * FOOT, max_steepness=a.max_steepness,
                         linearity_ratio=None if a.no_linearity_check else 0.5, segment_s=a.segment_s,
                         band_octaves=a.band_octaves, coherence_threshold=a.coherence_threshold,
-                        wave_psd=a.wave_psd, settle_s=a.settle_s, progress=not a.no_progress)
+                        wave_psd=a.wave_psd, settle_s=a.settle_s, refine_peaks=a.refine_peaks,
+                        progress=not a.no_progress)
     except ValueError as exc:
         p.error(str(exc))
     doc = res["json"]

@@ -79,6 +79,7 @@ __all__ = [
     "encounter_wave",
     "fly",
     "h1_estimate",
+    "peak_frequencies",
     "record_from_trajectory",
     "regular_wave_view",
     "sine_amplitudes",
@@ -503,6 +504,47 @@ def continuous_method(record: ResponseRecord, *, segment_s: float = 60.0, row: i
     onsets = np.sum(b[1:] & ~b[:-1], axis=0) + b[0].astype(int)
     return ContinuousResult(f_hz=f, H=H, coherence=coh, psd_response=pyy, psd_elevation=pzz,  # type: ignore[arg-type]
                             segment_s=float(segment_s), broach_events=onsets.astype(int), rms=rms)
+
+
+def peak_frequencies(cont: ContinuousResult, s_e: np.ndarray, *, n_peaks: int = 2,
+                     band_hz: tuple[float, float] = (0.1, 1.0), coherence_threshold: float = 0.9,
+                     names: Sequence[str] | None = None, min_spacing: float = 0.05) -> np.ndarray:
+    """Frequencies [Hz] of the largest peaks of the cross-spectral prediction |H1|^2 S_e.
+
+    The fix for the paper's Fig 10 limitation (a sharp pitch peak that fell between the discrete
+    points): the continuous method finds the peaks, and the discrete method adds a point at each.
+    Only local maxima inside ``band_hz`` with coherence above the threshold count; the ``n_peaks``
+    largest per response are merged and thinned to a relative spacing of ``min_spacing``.
+
+    Args:
+        cont: Cross-spectral result.
+        s_e: (F,) encounter elevation PSD on ``cont.f_hz`` [m^2/Hz].
+        n_peaks: Peaks per response (>= 0).
+        band_hz: Search band [Hz].
+        coherence_threshold: Smallest coherence of a peak [-].
+        names: Responses searched (default all in ``cont``).
+        min_spacing: Smallest relative spacing between returned frequencies [-].
+
+    Returns:
+        Sorted (P,) frequencies [Hz].
+    """
+    if isinstance(n_peaks, bool) or not isinstance(n_peaks, (int, np.integer)) or n_peaks < 0:
+        raise ValueError(f"n_peaks must be an integer >= 0, got {n_peaks!r}")
+    f = cont.f_hz
+    found: list[float] = []
+    for m in (cont.H if names is None else names):
+        y = np.abs(cont.H[m]) ** 2 * s_e
+        y = np.where(np.isfinite(y), y, 0.0)
+        k = np.arange(1, f.size - 1)
+        peak = (y[k] > y[k - 1]) & (y[k] >= y[k + 1]) & (f[k] >= band_hz[0]) & (f[k] <= band_hz[1])
+        peak &= cont.coherence[m][k] > coherence_threshold
+        idx = k[peak]
+        found += [float(f[i]) for i in idx[np.argsort(y[idx])[::-1]][:n_peaks]]
+    out: list[float] = []
+    for x in sorted(found):
+        if not out or x > out[-1] * (1.0 + min_spacing):
+            out.append(x)
+    return np.asarray(out)
 
 
 # ----------------------------------------------------------------------------------------------

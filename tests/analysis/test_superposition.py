@@ -176,6 +176,17 @@ def test_flags_broaching_and_low_coherence():
         sp.compare(disc, cont, s_e, energy_floor_db=0.0)
 
 
+def test_peak_frequencies_find_the_peak_between_points():
+    f_w = np.linspace(0.0, 5.0, 301)
+    H = 1.0 / np.abs(1.0 - (f_w / 0.42) ** 2 + 0.05j * f_w / 0.42)  # sharp peak at 0.42 Hz
+    disc, cont = _fake(f_w, H, H**2, np.ones_like(f_w))
+    pk = sp.peak_frequencies(cont, np.ones_like(f_w), n_peaks=1)
+    assert pk.shape == (1,) and abs(pk[0] - 0.42) <= f_w[1]
+    assert sp.peak_frequencies(cont, np.ones_like(f_w), n_peaks=0).size == 0
+    with pytest.raises(ValueError, match="n_peaks"):
+        sp.peak_frequencies(cont, np.ones_like(f_w), n_peaks=-1)
+
+
 def test_regular_wave_view_rows_meet_their_encounter_frequency():
     U, psi = 40.0 * KNOT, 0.3
     f = np.array([0.15, 0.6, 1.8])

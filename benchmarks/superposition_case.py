@@ -1,0 +1,95 @@
+"""Linear superposition against the random-sea simulation: the paper case and a broaching case.
+
+Runs :func:`baselines.superpose.superpose` (the ``hydrofoil-superpose`` code path) for
+
+* ``paper``: ACS, upper sea state 4 (Neumann), head sea, 40 kn, seed 1 (Figs 8-10), and
+* ``broaching``: the same craft and controller in a rougher sea (default upper sea state 5) where
+  the foils broach, so the flags and the size of the error there show (the paper's Fig 9),
+* optionally ``linear``: a milder sea (``--linear-sea-state``, default sea state 3) where the
+  closed loop stays linear.
+
+It prints the comparison table of each case and the headline numbers: max |error| below 1 Hz
+per response (points not flagged), the cross-spectral vs discrete agreement where the coherence
+exceeds 0.9, and the broached points. It writes everything as JSON (``--json``) and, with
+``--plots DIR``, the Figs 8-10-style PNGs per case.
+
+Usage::
+
+    python benchmarks/superposition_case.py [--json OUT.json] [--plots DIR] [--duration-s 600]
+        [--broach-sea-state upper-5] [--linear-sea-state 3] [--skip-linear]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from baselines.superpose import plot_superposition, superpose, table  # noqa: E402
+from hydrofoil_env.constants import KNOT  # noqa: E402
+
+
+def _headline(name: str, doc: dict) -> list[str]:
+    rs = doc["random_sea"]
+    lines = [f"## {name}: {doc['meta']['sea_state']}, {doc['meta']['controller']}, "
+             f"{doc['meta']['speed_kn']:.0f} kn, heading {doc['meta']['heading_deg']:.0f} deg, seed "
+             f"{doc['meta']['seed']} (random run: broach onsets {rs['broach_events_per_foil']}, hull contacts "
+             f"{rs['hull_contacts']}, flight lost {rs['terminated']}, RMS accel {rs['rms_accel_steering_ftps2']:.2f} "
+             f"ft/s^2, RMS pitch {rs['rms_pitch_deg']:.2f} deg)", "",
+             "| response | max abs error < 1 Hz, unflagged [dB] | incl. flagged [dB] | broached points: max abs "
+             "error [dB] | H1 vs discrete, coherence > 0.9 [dB] | unflagged points < 1 Hz |",
+             "|---|---|---|---|---|---|"]
+
+    def f(v):
+        return "-" if v is None else f"{v:.2f}"
+
+    for r, s in doc["responses"].items():
+        n_ok = sum(1 for p in s["points"] if p["f_hz"] < 1.0 and not (p["broached"] or p["low_wave_energy"]))
+        lines.append(f"| {r} | {f(s['max_abs_error_db_below_1hz'])} | {f(s['max_abs_error_db_below_1hz_all'])} | "
+                     f"{f(s['max_abs_error_db_broached'])} | {f(s['max_abs_h1_vs_discrete_db_coherent'])} | "
+                     f"{n_ok} / {s['n_points_below_1hz']} |")
+    return lines
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--json", default=None, help="write all cases here")
+    p.add_argument("--plots", default=None, help="folder for the PNGs (one sub-folder per case)")
+    p.add_argument("--duration-s", type=float, default=600.0, help="random-sea record length [s]")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--broach-sea-state", default="upper-5", help="sea state of the broaching case")
+    p.add_argument("--broach-tuning", default="default", help="ACS tuning of the broaching case")
+    p.add_argument("--linear-sea-state", default="3", help="sea state of the linear case")
+    p.add_argument("--skip-linear", action="store_true", help="run only the paper and broaching cases")
+    p.add_argument("--wave-psd", default="target", choices=["target", "measured"])
+    a = p.parse_args(argv)
+    cases = {"paper": dict(sea_state="upper-4", acs_tuning="default"),
+             "broaching": dict(sea_state=a.broach_sea_state, acs_tuning=a.broach_tuning)}
+    if not a.skip_linear:
+        cases["linear"] = dict(sea_state=a.linear_sea_state, acs_tuning="default")
+    out, md = {}, []
+    for name, kw in cases.items():
+        t0 = time.perf_counter()
+        res = superpose("acs", heading=0.0, speed=40.0 * KNOT, seed=a.seed, duration=a.duration_s,
+                        wave_psd=a.wave_psd, **kw)
+        doc = res["json"]
+        print(f"# case {name} ({time.perf_counter() - t0:.0f} s)")
+        print(table(doc))
+        print()
+        if a.plots:
+            plot_superposition(res, str(Path(a.plots) / name))
+        out[name] = doc
+        md += _headline(name, doc) + [""]
+    print("\n".join(md))
+    if a.json:
+        with open(a.json, "w") as fh:
+            json.dump(out, fh, indent=2)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
