@@ -35,7 +35,8 @@ sensors, so it reproduces that run exactly.
 State layout (``NS_ACS`` columns per craft, see the ``K_*`` constants): the trim command (5),
 an "initialised" flag, the height estimate [m] and its rate [m/s] (CG above the surface under
 the bow sensor), the integrals of height error [m s], pitch error [rad s], yaw-rate error [rad]
-and speed error [m], and the last command (5).
+and speed error [m], the last command (5), and the low-passed CG vertical acceleration
+[m/s^2] and pitch acceleration [rad/s^2].
 """
 
 from __future__ import annotations
@@ -75,8 +76,12 @@ K_ITH = 9  # integral of pitch error [rad s]
 K_IR = 10  # integral of yaw-rate error [rad]
 K_IU = 11  # integral of speed error [m]
 K_LAST = 12  # 5 columns: last command
-NS_ACS = 17
+K_AZF = 17  # low-passed CG vertical acceleration [m/s^2]
+K_QDF = 18  # low-passed pitch acceleration [rad/s^2]
+NS_ACS = 19
 """Number of controller-state columns per craft."""
+
+_ALLOC_REF70 = tuple(tuple(row) for row in allocation_matrix(FLAP_POWER_REF70).tolist())
 
 TUNINGS = ("default", "paper")
 """Named gain sets of :func:`acs_params`."""
@@ -107,6 +112,8 @@ class AcsParams:
         k_qdot: Pitch-acceleration feedback of the pitch command [-] (pitch acceleration measured
             as the difference of the forward and aft accelerometers over their spacing; wave
             pitching moments are cut by 1 / (1 + k_qdot)).
+        accel_lp_hz: Corner of the first-order low-pass on the two acceleration feedbacks [Hz]
+            (0 = none); it cuts the loop gain at the 10 Hz Nyquist frequency of the 20 Hz loop.
         accel_fwd_x: Forward accelerometer position forward of the CG [m].
         accel_aft_x: Aft accelerometer position forward of the CG [m] (negative = aft).
         k_phi: Roll-error gain of the differential flap [rad/rad].
@@ -131,18 +138,19 @@ class AcsParams:
     """
 
     tuning: str = "default"
-    omega_c: float = 1.0
+    omega_c: float = 0.5
     zeta_c: float = 0.9
     k_h: float = 4.0
-    k_hdot: float = 1.5
+    k_hdot: float = 0.0
     k_hi: float = 0.8
-    k_a: float = 0.0
-    k_trough: float = 0.0
+    k_a: float = 1.0
+    k_trough: float = 10.0
     trough_margin: float = 0.8
-    k_theta: float = 16.0
-    k_q: float = 2.0
+    k_theta: float = 36.0
+    k_q: float = 4.0
     k_thetai: float = 2.0
     k_qdot: float = 0.0
+    accel_lp_hz: float = 0.0
     accel_fwd_x: float = 9.0
     accel_aft_x: float = -9.0
     k_phi: float = 1.5
@@ -151,7 +159,7 @@ class AcsParams:
     k_ri: float = 1.0
     k_u: float = 0.6
     k_ui: float = 0.1
-    alloc: tuple[tuple[float, float], tuple[float, float]] = ((0.0, 0.0), (0.0, 0.0))
+    alloc: tuple[tuple[float, float], tuple[float, float]] = _ALLOC_REF70
     theta_c: float = 0.0
     sensor_x: float = 10.0
     sensor_y: float = 0.0
@@ -187,16 +195,52 @@ class AcsParams:
 # Gain sets. How they were chosen: see acs_params() and hydrofoil_env/control/design.py, which
 # recomputes the closed-loop poles on the linearised REF-70 (tests/control/test_design.py).
 _GAINS: dict[str, dict[str, float]] = {
-    "default": dict(omega_c=1.0, zeta_c=0.9, k_h=4.0, k_hdot=1.5, k_hi=0.8, k_theta=16.0, k_q=2.0, k_thetai=2.0),
-    "paper": dict(omega_c=1.0, zeta_c=0.9, k_h=4.0, k_hdot=1.5, k_hi=0.8, k_theta=4.0, k_q=0.0, k_thetai=0.5),
+    "default": dict(omega_c=0.5, zeta_c=0.9, k_h=4.0, k_hdot=0.0, k_hi=0.8, k_a=1.0, k_trough=10.0,
+                    trough_margin=0.8, k_theta=36.0, k_q=4.0, k_thetai=2.0, k_qdot=0.0, accel_lp_hz=0.0),
+    "paper": dict(omega_c=0.5, zeta_c=0.9, k_h=4.0, k_hdot=0.0, k_hi=0.8, k_a=1.0, k_trough=10.0,
+                  trough_margin=0.8, k_theta=4.0, k_q=0.0, k_thetai=0.5, k_qdot=0.0, accel_lp_hz=0.0),
 }
 
 
 def acs_params(model_or_params: object = None, *, tuning: str = "default") -> AcsParams:
     """ACS parameters for a craft.
 
-    Geometry and limits (bow sensor position, flap and rudder position limits, the flap-power
-    matrix for the allocation) are read from the craft; the gains come from the named tuning.
+    Geometry and limits (bow sensor and accelerometer positions, flap and rudder position limits)
+    are read from the craft; the flap-power matrix of the allocation is REF-70's (a test pins it to
+    ``sim.trim.linearise``); the gains come from the named tuning.
+
+    How the gains were chosen (REF-70, 40 kn; numbers reproduced by ``control/design.py`` and the
+    tests):
+
+    1. *Structure and decoupling.* The allocation inverts the flap-power matrix, so the heave and
+       pitch loops see ``h'' = a_cmd - d_h h'`` and ``theta'' = alpha_cmd - d_q q`` with the craft's own
+       damping d_h = 5.06 1/s and d_q = 8.94 1/s (``linearise``: A[w, w], A[q, q]).
+    2. *Pole placement of the two loops* (on the decoupled models of step 1). Heave:
+       ``s^3 + (d_h + k_hdot) s^2 + k_h s + k_hi`` with k_h = 4 1/s^2, k_hdot = 0, k_hi = 0.8:
+       the foils' damping already over-damps heave (physics.md 1.3), so no rate term is needed.
+       Pitch: ``s^3 + (d_q + k_q) s^2 + k_theta s + k_thetai`` with k_theta = 36 1/s^2, k_q = 4 1/s,
+       k_thetai = 2 (poles -8.9, -3.9 and -0.06 1/s on the decoupled model: "well damped, stiff");
+       heave poles -4.1, -0.59, -0.33 1/s.
+       The ``paper`` tuning lowers the pitch bandwidth to k_theta = 4, k_q = 0, k_thetai = 0.5
+       (poles -8.5, -0.23 +- 0.07j 1/s: the craft pitches with the longest waves, as the
+       paper's ship evidently did) and keeps everything else. The sampled-data closed-loop poles
+       of the full linearised craft are listed by ``design.closed_loop`` (see the report / tests).
+    3. *Disturbance rejection and margins.* The CG-accelerometer feedback k_a cuts wave lift forces
+       by 1 / (1 + k_a); the sampled-data closed loop (20 Hz, servo lag, ``design.closed_loop``)
+       goes unstable at the 10 Hz Nyquist frequency for k_a ~ 1.8, so k_a = 1.0 keeps a gain
+       margin of ~1.8 (5 dB).
+    4. *Platforming vs contouring.* The filter crossover omega_c = 0.5 rad/s (0.08 Hz) and the
+       trough contouring (k_trough = 10 1/s^2 beyond 0.8 m) were chosen by a trade-off study on
+       the nonlinear model in the paper's sea (upper SS4, seed 1): higher crossovers or height
+       gains contour the 0.3 Hz sea and touch the hull; lower trough gains let a foil ventilate
+       in the deepest trough, and on REF-70 a ventilated foil does not re-wet at trim lift (see
+       the report), so the run is lost. The chosen point is the lowest-acceleration design with
+       no broach and no hull contact in that study.
+    5. Roll (k_phi = 1.5, k_p = 0.2 with roll power 9.1 1/s^2 per rad of differential flap and roll
+       damping 10.7 1/s: roll pole pair near -1.4 and -9.5 1/s, stabilising the open-loop roll-sway
+       divergence at +0.91 1/s), yaw rate (k_r = 1.5, k_ri = 1: yaw pole near -9 1/s) and speed
+       (k_u = 0.6, k_ui = 0.1: poles near -0.15 and -0.45 1/s) are classical PI/PD loops placed
+       one decade below the servo bandwidth.
 
     Args:
         model_or_params: A :class:`~hydrofoil_env.craft.params.CraftParams`, a
@@ -352,13 +396,16 @@ def acs_command(p: AcsParams, state: np.ndarray, measured: np.ndarray, setpoint:
     e_th = p.theta_c - theta
     ih = x[:, K_IH]
     ith = x[:, K_ITH]
-    a_cmd = p.k_h * e_h - p.k_hdot * v_hat + p.k_hi * ih - p.k_a * az
+    # first-order low-pass (exact discretisation) of the acceleration feedbacks
+    lp = math.exp(-2.0 * math.pi * p.accel_lp_hz * dt) if p.accel_lp_hz > 0.0 else 0.0
+    qdot_raw = (y[:, M_AZ_FWD] - y[:, M_AZ_AFT]) / (p.accel_fwd_x - p.accel_aft_x)
+    az_f = np.where(init, lp * x[:, K_AZF] + (1.0 - lp) * az, az)
+    qdot_f = np.where(init, lp * x[:, K_QDF] + (1.0 - lp) * qdot_raw, qdot_raw)
+    a_cmd = p.k_h * e_h - p.k_hdot * v_hat + p.k_hi * ih - p.k_a * az_f
     a_cmd = a_cmd - p.k_trough * np.maximum(h_meas - h_set - p.trough_margin, 0.0)
     al_cmd = p.k_theta * e_th - p.k_q * q_rate + p.k_thetai * ith
-    if p.k_qdot > 0.0:
-        # vertical accelerometers (+ up) at x_f and x_a: a_f - a_a = (x_f - x_a) q_dot (rigid body)
-        qdot = (y[:, M_AZ_FWD] - y[:, M_AZ_AFT]) / (p.accel_fwd_x - p.accel_aft_x)
-        al_cmd = al_cmd - p.k_qdot * qdot
+    # vertical accelerometers (+ up) at x_f and x_a: a_f - a_a = (x_f - x_a) q_dot (rigid body)
+    al_cmd = al_cmd - p.k_qdot * qdot_f
     alloc = np.asarray(p.alloc, dtype=float)
     d_sym = alloc[0, 0] * a_cmd + alloc[0, 1] * al_cmd
     d_aft = alloc[1, 0] * a_cmd + alloc[1, 1] * al_cmd
@@ -422,4 +469,6 @@ def acs_command(p: AcsParams, state: np.ndarray, measured: np.ndarray, setpoint:
     new[:, K_IR] = _clamp_integral(ir_new, ir, p.k_ri, p.ir_limit)
     new[:, K_IU] = _clamp_integral(iu_new, iu, p.k_ui, p.iu_limit)
     new[:, K_LAST:K_LAST + 5] = cmd
+    new[:, K_AZF] = az_f
+    new[:, K_QDF] = qdot_f
     return cmd, new

@@ -27,14 +27,14 @@ from ..sea.core_view import calm_view
 from ..sim.core import evaluate
 from ..sim.state import CoreState
 from ..sim.trim import TrimResult, linearise
-from .acs import K_H, K_HDOT, K_IH, K_INIT, K_IR, K_ITH, K_IU, NS_ACS, AcsParams, acs_command, acs_reset
+from .acs import K_AZF, K_H, K_HDOT, K_IH, K_INIT, K_IR, K_ITH, K_IU, K_QDF, NS_ACS, AcsParams, acs_command, acs_reset
 
 __all__ = ["ClosedLoop", "closed_loop", "sensor_jacobians"]
 
 _PLANT = [2, 3, 4, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15]  # z, phi, theta, u..r, 4 actuators
 _PLANT_NAMES = ("z", "phi", "theta", "u", "v", "w", "p", "q", "r", "d_port", "d_stbd", "d_single", "d_rudder")
-_CTRL = [K_H, K_HDOT, K_IH, K_ITH, K_IR, K_IU]
-_CTRL_NAMES = ("h_hat", "hdot_hat", "int_h", "int_theta", "int_r", "int_u")
+_CTRL = [K_H, K_HDOT, K_IH, K_ITH, K_IR, K_IU, K_AZF, K_QDF]
+_CTRL_NAMES = ("h_hat", "hdot_hat", "int_h", "int_theta", "int_r", "int_u", "az_lp", "qdot_lp")
 
 
 def sensor_jacobians(model: CraftModel, tr: TrimResult, *, step: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
