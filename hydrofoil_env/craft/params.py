@@ -470,10 +470,11 @@ def ref70(**overrides: object) -> CraftParams:
     the open-loop longitudinal modes include a slow divergent oscillation (+0.071 +- 0.086j 1/s with
     d(eps)/d(alpha) = 0.3). Like real conventional designs we give the aft foil more area, 4.5 m
     span (4.05 m^2, AR 5.0, trim C_L ~ 0.24 instead of 0.30), which adds a modest static margin.
-    Longitudinal eigenvalues at trim (40 kn, h0 = 1.9 m, z/theta/u/w/q): -8.95, -4.95, -0.068,
-    -0.055 +- 0.083j 1/s: all stable. The aft incidence 4.6 deg keeps the trim flaps below 1 deg.
+    Longitudinal eigenvalues at trim (40 kn, h0 = 1.9 m, z/theta/u/w/q): -9.00, -4.95, -0.148,
+    -0.013 +- 0.090j 1/s: all stable, the slow oscillatory (phugoid/height) pair only lightly
+    damped. The aft incidence 4.6 deg keeps the trim flaps below 0.2 deg.
 
-    Laterally the open-loop craft is unstable (roll-sway divergence, +0.94 1/s): the struts' side
+    Laterally the open-loop craft is unstable (roll-sway divergence, +0.91 1/s): the struts' side
     force acts ~5 m below the CG, so a rolled craft slips towards the low side and the strut force
     rolls it further, like an inverted pendulum on the struts (negative roll stiffness ~ W z_cp =
     3.6 MN m/rad against ~0.03 MN m/rad from the foils' depth factor). Fully submerged craft rely on
@@ -516,8 +517,8 @@ def ref70_canard(**overrides: object) -> CraftParams:
     foil aft on two struts. The CG sits 14.5 m x 0.3 behind the bow foil (x_f = +10.15 m,
     x_a = -4.35 m). Downwash acts on the aft (split) foil. Propulsion at the stern.
 
-    Open loop this variant is longitudinally unstable (a slow real divergence of about +0.2 1/s
-    and +0.04 1/s at 40 kn, plus the roll-sway divergence common to both sets): a small bow foil
+    Open loop this variant is longitudinally unstable (slow real divergences of +0.19 1/s and
+    +0.04 1/s at 40 kn, plus the roll-sway divergence +0.97 1/s common to both sets): a small bow foil
     is not enough of a canard to give static margin with these areas. It trims and flies under
     closed-loop control; no parameter was tuned for its open-loop stability.
 
