@@ -233,12 +233,15 @@ def table(doc: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def plot_superposition(result: dict[str, Any], out_dir: str, *, f_max_hz: float = 2.5) -> list[str]:
+def plot_superposition(result: dict[str, Any], out_dir: str, *, f_max_hz: float = 2.5,
+                       dynamic_range_db: float = 50.0) -> list[str]:
     """PNGs in the style of the paper's Figs 8-10: simulated spectrum, discrete points, cross-spectral curve.
 
     Each figure: the random-sea response PSD (line), the discrete predicted points (circles; red
     crosses where flagged ``broached``), the cross-spectral prediction |H1|^2 S_e (dashed), and the
-    coherence below. Display units (ft/s^2, deg, ft) are converted here, at the edge.
+    coherence below; grey circles are points where the wave spectrum is below its energy floor.
+    The y axis spans ``dynamic_range_db`` below the simulated peak. Display units (ft/s^2, deg,
+    ft) are converted here, at the edge.
 
     Returns:
         The written paths.
@@ -269,10 +272,15 @@ def plot_superposition(result: dict[str, Any], out_dir: str, *, f_max_hz: float 
             v = k**2 * 10.0 ** (p.predicted_db / 10.0)
             if p.broached:
                 ax.plot(p.f_hz, v, "rx", ms=9, mew=2)
+            elif p.low_wave_energy:
+                ax.plot(p.f_hz, v, "o", mfc="white", mec="0.6", ms=6, mew=1.0)
             else:
                 ax.plot(p.f_hz, v, "o", mfc="white", mec="tab:green", ms=7, mew=1.5)
         ax.plot([], [], "o", mfc="white", mec="tab:green", ms=7, mew=1.5, label="discrete (regular waves)")
         ax.plot([], [], "rx", ms=9, mew=2, label="discrete, broached")
+        ax.plot([], [], "o", mfc="white", mec="0.6", ms=6, mew=1.0, label="discrete, wave spectrum < -30 dB")
+        top = float(np.max(k**2 * cont.psd_response[name][sel]))
+        ax.set_ylim(top * 10.0 ** (-dynamic_range_db / 10.0), top * 3.0)
         ax.axvline(1.0, color="0.6", lw=0.8, ls=":")
         ax.set_ylabel(f"spectral density [({label})$^2$/Hz]")
         ax.set_title(f"{name}: {meta['controller']}, {meta['sea_state']}, {meta['speed_kn']:.0f} kn, "

@@ -227,8 +227,8 @@ def test_cli_json_keys_and_plots(tmp_path, capsys):
     from baselines.superpose import main
 
     out = tmp_path / "out.json"
-    rc = main(["--controller", "acs", "--sea-state", "upper-4", "--heading-deg", "0", "--speed-kn", "40",
-               "--seed", "1", "--duration-s", "24", "--segment-s", "6", "--warmup-s", "2",
+    rc = main(["--controller", "acs", "--sea", "spectral", "--sea-state", "upper-4", "--heading-deg", "0",
+               "--speed-kn", "40", "--seed", "1", "--duration-s", "24", "--segment-s", "6", "--warmup-s", "2",
                "--frequencies-hz", "0.8", "1.6", "--settle-s", "5", "--no-linearity-check", "--no-progress",
                "--json", str(out), "--plots", str(tmp_path / "png")])
     assert rc == 0
