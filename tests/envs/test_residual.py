@@ -57,3 +57,39 @@ def test_residual_action_changes_command():
     u1 = env2.unwrapped.batch.u
     lim = env.unwrapped.batch.limits[0]
     assert u1[0, 0] - u0[0, 0] == pytest.approx(0.25 * lim)
+
+
+def test_shaped_noise_streams_and_matches_simulate():
+    """The shaped-noise table is extended as the episode runs (core_view_until) and the run equals
+    ``simulate`` through the same sea realisation (a copy taken at reset, viewed in one piece)."""
+    import copy
+
+    n_steps = 300  # 15 s: crosses the first 10-s table chunk
+    env = make(control="residual", sea="shaped_noise")
+    env.reset(seed=5)
+    b = env.unwrapped.batch
+    sea_copy = copy.deepcopy(b.sea.seas[0])
+    tr, h_set = b.trim_at(b.v_set[0])
+    xs = []
+    for _ in range(n_steps):
+        _, _, term, trunc, info = env.step(np.zeros(4, np.float32))
+        assert not (term or trunc) and info["sea_valid"]
+        xs.append(b.x[0].copy())
+    assert b.sea.t_cover[0] > 15.0
+
+    p = acs_params(b.model)
+    state = {"s": acs_reset(p, tr.command[None])}
+    setpoint = np.array([[h_set, 0.0, tr.speed]])
+
+    def acs(t, measured, st):
+        u, state["s"] = acs_command(p, state["s"], measured, setpoint, 0.05)
+        return u
+
+    view = sea_copy.core_view_until(n_steps * 0.05 + 0.1, t_start=0.0)  # the whole episode in one table
+    traj = simulate(b.model, view, acs, duration=n_steps * 0.05, dt=0.01, initial=tr, control_dt=0.05)
+    xs = np.array(xs)
+    sim = traj.x[0, 5::5]
+    # bit-identical up to the first table extension (10 s); after it the streamed table has a later
+    # origin t0 and the sea's interpolation index (t - t0) / dt rounds in the last bit
+    assert np.array_equal(xs[:199], sim[:199])
+    np.testing.assert_allclose(xs, sim, rtol=1e-9, atol=1e-9)
