@@ -171,6 +171,7 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
             "random_sea_broach_events_per_foil": cont.broach_events.tolist(),
             "regular_broached_f_hz": [float(fi) for fi, b in zip(f, disc.broached, strict=True) if b],
             "flagged_f_hz": {k: [p["f_hz"] for p in v["points"] if p["broached"]] for k, v in summary.items()},
+            "random_sea_hull_contacts": int(cont.hull_events),
         },
         "responses": summary,
     }
@@ -199,26 +200,27 @@ def table(doc: dict[str, Any]) -> str:
     """Human table: per response the headline errors, then every point."""
     lines = []
     r = doc["responses"]
-    lines.append(f"{'response':<12} {'max|err|<1Hz':>12} {'(all)':>7} {'broached':>9} {'H1-disc coh>0.9':>16} "
-                 f"{'n<1Hz':>6} {'flag':>5}")
+    lines.append(f"{'response':<12} {'max|err|<1Hz':>12} {'coh>thr':>7} {'(all)':>7} {'broached':>9} "
+                 f"{'H1-disc coh>thr':>16} {'n<1Hz':>6} {'flag':>5}")
 
     def fmt(v: float | None, w: int = 7) -> str:
         return f"{v:{w}.2f}" if v is not None else f"{'-':>{w}}"
 
     for name, s in r.items():
-        lines.append(f"{name:<12} {fmt(s['max_abs_error_db_below_1hz'], 12)} {fmt(s['max_abs_error_db_below_1hz_all'])}"
+        lines.append(f"{name:<12} {fmt(s['max_abs_error_db_below_1hz'], 12)} "
+                     f"{fmt(s['max_abs_error_db_below_1hz_coherent'])} {fmt(s['max_abs_error_db_below_1hz_all'])}"
                      f" {fmt(s['max_abs_error_db_broached'], 9)} {fmt(s['max_abs_h1_vs_discrete_db_coherent'], 16)}"
                      f" {s['n_points_below_1hz']:>6} {s['n_broached']:>5}")
     lines.append("")
     names = list(r)
     lines.append("f [Hz]  " + " ".join(f"{n:>17}" for n in names)
-                 + "   (error dB / coherence; * broached, ~ wave spectrum < -30 dB of its peak)")
+                 + "   (error dB / coherence; * broached, h hull contact, ~ wave spectrum < -30 dB of its peak)")
     for i, p0 in enumerate(r[names[0]]["points"]):
         cells = []
         for n in names:
             p = r[n]["points"][i]
             e = "   -  " if p["error_db"] is None else f"{p['error_db']:+6.2f}"
-            mark = "*" if p["broached"] else ("~" if p["low_wave_energy"] else " ")
+            mark = "*" if p["broached"] else ("h" if p["hull_contact"] else ("~" if p["low_wave_energy"] else " "))
             cells.append(f"{e} / {p['coherence']:.2f}{mark}".rjust(17))
         lines.append(f"{p0['f_hz']:6.3f}  " + " ".join(cells))
     b = doc["broaching"]
@@ -272,12 +274,15 @@ def plot_superposition(result: dict[str, Any], out_dir: str, *, f_max_hz: float 
             v = k**2 * 10.0 ** (p.predicted_db / 10.0)
             if p.broached:
                 ax.plot(p.f_hz, v, "rx", ms=9, mew=2)
+            elif p.hull_contact:
+                ax.plot(p.f_hz, v, "s", mfc="none", mec="tab:orange", ms=7, mew=1.5)
             elif p.low_wave_energy:
                 ax.plot(p.f_hz, v, "o", mfc="white", mec="0.6", ms=6, mew=1.0)
             else:
                 ax.plot(p.f_hz, v, "o", mfc="white", mec="tab:green", ms=7, mew=1.5)
         ax.plot([], [], "o", mfc="white", mec="tab:green", ms=7, mew=1.5, label="discrete (regular waves)")
         ax.plot([], [], "rx", ms=9, mew=2, label="discrete, broached")
+        ax.plot([], [], "s", mfc="none", mec="tab:orange", ms=7, mew=1.5, label="discrete, hull contact")
         ax.plot([], [], "o", mfc="white", mec="0.6", ms=6, mew=1.0, label="discrete, wave spectrum < -30 dB")
         top = float(np.max(k**2 * cont.psd_response[name][sel]))
         ax.set_ylim(top * 10.0 ** (-dynamic_range_db / 10.0), top * 3.0)

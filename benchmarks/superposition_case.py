@@ -40,16 +40,17 @@ def _headline(name: str, doc: dict) -> list[str]:
              f"{doc['meta']['seed']} (random run: broach onsets {rs['broach_events_per_foil']}, hull contacts "
              f"{rs['hull_contacts']}, flight lost {rs['terminated']}, RMS accel {rs['rms_accel_steering_ftps2']:.2f} "
              f"ft/s^2, RMS pitch {rs['rms_pitch_deg']:.2f} deg)", "",
-             "| response | max abs error < 1 Hz, unflagged [dB] | incl. flagged [dB] | broached points: max abs "
-             "error [dB] | H1 vs discrete, coherence > 0.9 [dB] | unflagged points < 1 Hz |",
-             "|---|---|---|---|---|---|"]
+             "| response | max abs error < 1 Hz, unflagged [dB] | same, coherence >= 0.9 [dB] | incl. flagged [dB] "
+             "| broached points: max abs error [dB] | H1 vs discrete, coherence > 0.9 [dB] | unflagged points < 1 Hz |",
+             "|---|---|---|---|---|---|---|"]
 
     def f(v):
         return "-" if v is None else f"{v:.2f}"
 
     for r, s in doc["responses"].items():
         n_ok = sum(1 for p in s["points"] if p["f_hz"] < 1.0 and not (p["broached"] or p["low_wave_energy"]))
-        lines.append(f"| {r} | {f(s['max_abs_error_db_below_1hz'])} | {f(s['max_abs_error_db_below_1hz_all'])} | "
+        lines.append(f"| {r} | {f(s['max_abs_error_db_below_1hz'])} | {f(s['max_abs_error_db_below_1hz_coherent'])} | "
+                     f"{f(s['max_abs_error_db_below_1hz_all'])} | "
                      f"{f(s['max_abs_error_db_broached'])} | {f(s['max_abs_h1_vs_discrete_db_coherent'])} | "
                      f"{n_ok} / {s['n_points_below_1hz']} |")
     return lines

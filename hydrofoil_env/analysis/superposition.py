@@ -33,8 +33,9 @@ are averaged over the Welch bins of an analysis band of ``band_octaves`` around 
 spectrum analyser's bandwidth would be; |H(f_i)| is held over the band. The error is
 10 log10(predicted / simulated) [dB]. A point is flagged ``broached`` when its regular-wave run
 broached a foil, or when the random run broached and the coherence at the point is below the
-threshold (the band the broaching pulses contaminate, paper Fig 9). ``low_coherence`` marks
-gamma^2 below the threshold.
+threshold (the band the broaching pulses contaminate, paper Fig 9). ``hull_contact`` is flagged
+the same way for keel contacts (slams) in the random run. ``low_coherence`` marks gamma^2 below
+the threshold.
 
 Valid for headings with one wave per encounter frequency (|psi| <= 90 deg, head to beam seas). In
 following and quartering seas a frequency is met by up to three wavelengths, and each has its own
@@ -131,6 +132,7 @@ class ResponseRecord:
         elevation: (n, T) wave elevation at the height sensor [m] (up +).
         responses: name -> (n, T) series in :data:`RESPONSES` units.
         broached: (n, T, 3) foil broached (forward port, forward starboard, aft), or all False.
+        hull_contact: (n, T) keel touching the water, or ``None`` (never).
     """
 
     t: np.ndarray
@@ -138,6 +140,7 @@ class ResponseRecord:
     elevation: np.ndarray
     responses: dict[str, np.ndarray]
     broached: np.ndarray
+    hull_contact: np.ndarray | None = None
 
     @property
     def n(self) -> int:
@@ -149,7 +152,8 @@ class ResponseRecord:
         k = int(np.searchsorted(self.t, t_start - 0.5 * self.dt))
         return ResponseRecord(t=self.t[k:], dt=self.dt, elevation=self.elevation[:, k:],
                               responses={m: v[:, k:] for m, v in self.responses.items()},
-                              broached=self.broached[:, k:])
+                              broached=self.broached[:, k:],
+                              hull_contact=None if self.hull_contact is None else self.hull_contact[:, k:])
 
 
 def sensor_elevation(model: CraftModel, trj: Trajectory) -> np.ndarray:
@@ -171,7 +175,8 @@ def record_from_trajectory(model: CraftModel, trj: Trajectory) -> ResponseRecord
     resp = {name: trj.sensors[:, :, col].copy() for name, col in _SENSOR_COLUMN.items()}
     resp["heave"] = -trj.eta[:, :, 2].copy()
     return ResponseRecord(t=trj.t.copy(), dt=float(trj.dt), elevation=sensor_elevation(model, trj),
-                          responses={k: resp[k] for k in RESPONSES}, broached=np.asarray(trj.broached, dtype=bool))
+                          responses={k: resp[k] for k in RESPONSES}, broached=np.asarray(trj.broached, dtype=bool),
+                          hull_contact=np.asarray(trj.hull_contact, dtype=bool))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -470,6 +475,7 @@ class ContinuousResult:
         psd_elevation: (F,) measured elevation PSD at the sensor [m^2/Hz].
         segment_s: Welch segment length [s].
         broach_events: (3,) broach onsets per foil in the record.
+        hull_events: Hull-contact onsets in the record.
         rms: name -> RMS of the response [unit].
     """
 
@@ -481,6 +487,7 @@ class ContinuousResult:
     segment_s: float
     broach_events: np.ndarray
     rms: dict[str, float]
+    hull_events: int = 0
 
 
 def continuous_method(record: ResponseRecord, *, segment_s: float = 60.0, row: int = 0) -> ContinuousResult:
@@ -502,8 +509,10 @@ def continuous_method(record: ResponseRecord, *, segment_s: float = 60.0, row: i
         rms[m] = float(np.std(y[row]))
     b = record.broached[row]
     onsets = np.sum(b[1:] & ~b[:-1], axis=0) + b[0].astype(int)
+    hc = np.zeros(1, bool) if record.hull_contact is None else record.hull_contact[row]
+    hull = int(np.sum(hc[1:] & ~hc[:-1]) + int(hc[0]))
     return ContinuousResult(f_hz=f, H=H, coherence=coh, psd_response=pyy, psd_elevation=pzz,  # type: ignore[arg-type]
-                            segment_s=float(segment_s), broach_events=onsets.astype(int), rms=rms)
+                            segment_s=float(segment_s), broach_events=onsets.astype(int), rms=rms, hull_events=hull)
 
 
 def peak_frequencies(cont: ContinuousResult, s_e: np.ndarray, *, n_peaks: int = 2,
@@ -570,6 +579,7 @@ class ComparisonPoint:
         gain: |H_discrete| [unit/m]; phase_deg: arg H_discrete [deg].
         linearity_db: |H| change with amplitude [dB] (None without the check).
         regular_broached: The regular-wave run broached.
+        hull_contact: The random run had keel contacts and the coherence is below the threshold.
         low_wave_energy: The wave spectrum at the point is below the energy floor.
     """
 
@@ -588,6 +598,7 @@ class ComparisonPoint:
     linearity_db: float | None
     regular_broached: bool
     low_wave_energy: bool
+    hull_contact: bool = False
 
 
 def _db(x: float) -> float | None:
@@ -652,6 +663,7 @@ def compare(disc: DiscreteResult, cont: ContinuousResult, s_e: np.ndarray, *, ba
     if s_e.shape != cont.f_hz.shape:
         raise ValueError(f"s_e must have the Welch grid's shape {cont.f_hz.shape}, got {s_e.shape}")
     random_broached = bool(np.sum(cont.broach_events) > 0)
+    random_hull = cont.hull_events > 0
     s_peak = float(np.max(s_e)) if s_e.size else 0.0
     out: dict[str, list[ComparisonPoint]] = {}
     for m in disc.H:
@@ -683,7 +695,8 @@ def compare(disc: DiscreteResult, cont: ContinuousResult, s_e: np.ndarray, *, ba
                 h1_vs_discrete_phase_deg=math.degrees(np.angle(rel)) if active and np.isfinite(rel) else None,
                 cross_spectral_db=_db(xs) if active else None, gain=abs(hd), phase_deg=math.degrees(np.angle(hd)),
                 linearity_db=None if lin is None or not np.isfinite(lin[i]) else float(lin[i]),
-                regular_broached=reg_b, low_wave_energy=bool(se <= s_peak * 10.0 ** (-floor / 10.0))))
+                regular_broached=reg_b, low_wave_energy=bool(se <= s_peak * 10.0 ** (-floor / 10.0)),
+                hull_contact=random_hull and low))
         out[m] = pts
     return out
 
@@ -698,10 +711,12 @@ def summarise(points: dict[str, list[ComparisonPoint]], *, f_limit_hz: float = 1
     """JSON-able per-response summary: the points and the headline errors.
 
     Keys per response: ``points`` (dicts of :class:`ComparisonPoint`), ``max_abs_error_db_below_1hz``
-    (points below ``f_limit_hz`` neither ``broached`` nor ``low_wave_energy``: the paper's
-    statistic), ``max_abs_error_db_below_1hz_all`` (below the limit, flagged ones included),
+    (points below ``f_limit_hz`` not ``broached``, ``hull_contact`` or ``low_wave_energy``: the
+    paper's statistic), ``max_abs_error_db_below_1hz_coherent`` (of those, the points with coherence at
+    least the threshold: where the random run is linear in the wave),
+    ``max_abs_error_db_below_1hz_all`` (below the limit, flagged ones included),
     ``max_abs_error_db_broached`` (``broached`` points only), ``max_abs_h1_vs_discrete_db_coherent``
-    (points with coherence above the threshold), ``n_points_below_1hz``, ``n_broached``,
+    (points with coherence above the threshold), ``n_points_below_1hz``, ``n_broached``, ``n_hull_contact``,
     ``n_low_coherence``, ``n_low_wave_energy``.
     """
     from dataclasses import asdict
@@ -713,13 +728,16 @@ def summarise(points: dict[str, list[ComparisonPoint]], *, f_limit_hz: float = 1
             "unit": RESPONSES.get(m, ""),
             "points": [asdict(p) for p in pts],
             "max_abs_error_db_below_1hz": _max_abs([p.error_db for p in below
-                                                    if not (p.broached or p.low_wave_energy)]),
+                                                    if not (p.broached or p.hull_contact or p.low_wave_energy)]),
             "max_abs_error_db_below_1hz_all": _max_abs([p.error_db for p in below]),
+            "max_abs_error_db_below_1hz_coherent": _max_abs([p.error_db for p in below if not (
+                p.broached or p.hull_contact or p.low_wave_energy or p.coherence < coherence_threshold)]),
             "max_abs_error_db_broached": _max_abs([p.error_db for p in pts if p.broached]),
             "max_abs_h1_vs_discrete_db_coherent": _max_abs(
                 [p.h1_vs_discrete_db for p in pts if p.coherence > coherence_threshold]),
             "n_points_below_1hz": len(below),
             "n_broached": sum(p.broached for p in pts),
+            "n_hull_contact": sum(p.hull_contact for p in pts),
             "n_low_coherence": sum(p.low_coherence for p in pts),
             "n_low_wave_energy": sum(p.low_wave_energy for p in pts),
         }

@@ -103,7 +103,8 @@ def test_compare_on_linear_plant_both_methods_agree(plant, random_run):
         assert summ[m]["n_broached"] == 0 and summ[m]["n_low_coherence"] == 0
 
 
-def _fake(f_w, H, psd_resp, coh, broach_events=(0, 0, 0), regular_broached=None, f_pts=(0.2, 0.5, 1.5)):
+def _fake(f_w, H, psd_resp, coh, broach_events=(0, 0, 0), regular_broached=None, f_pts=(0.2, 0.5, 1.5),
+          hull_events=0):
     f_pts = np.asarray(f_pts)
     disc = sp.DiscreteResult(f_hz=f_pts, amplitude=np.ones(f_pts.size), elevation_amp=np.ones(f_pts.size),
                              H={"az_fwd": np.interp(f_pts, f_w, H) + 0j},
@@ -112,7 +113,8 @@ def _fake(f_w, H, psd_resp, coh, broach_events=(0, 0, 0), regular_broached=None,
                              else np.asarray(regular_broached))
     cont = sp.ContinuousResult(f_hz=f_w, H={"az_fwd": H + 0j}, coherence={"az_fwd": coh},
                                psd_response={"az_fwd": psd_resp}, psd_elevation=np.ones_like(f_w), segment_s=60.0,
-                               broach_events=np.asarray(broach_events), rms={"az_fwd": 1.0})
+                               broach_events=np.asarray(broach_events), rms={"az_fwd": 1.0},
+                               hull_events=hull_events)
     return disc, cont
 
 
@@ -166,6 +168,12 @@ def test_flags_broaching_and_low_coherence():
     disc, cont = _fake(f_w, H, psd, np.ones_like(f_w), regular_broached=[False, False, True])
     pts = sp.compare(disc, cont, np.ones_like(f_w), band_octaves=0.0)["az_fwd"]
     assert [p.broached for p in pts] == [False, False, True] and pts[2].regular_broached
+    # keel contacts (slams) flag the low-coherence points the same way
+    disc, cont = _fake(f_w, H, psd, coh, hull_events=2)
+    pts = sp.compare(disc, cont, np.ones_like(f_w), band_octaves=0.0)["az_fwd"]
+    assert [p.hull_contact for p in pts] == [True, False, False] and not any(p.broached for p in pts)
+    summ = sp.summarise({"az_fwd": pts})["az_fwd"]
+    assert summ["n_hull_contact"] == 1 and summ["max_abs_error_db_below_1hz"] == pytest.approx(0.0, abs=1e-9)
     # a point where the sea has next to no energy is flagged and kept out of the headline
     s_e = np.where(f_w < 0.3, 1e-4, 1.0)
     disc, cont = _fake(f_w, H, s_e * 4.0, np.ones_like(f_w))
