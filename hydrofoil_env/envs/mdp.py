@@ -627,9 +627,9 @@ class Batch:
             dpsi = (self.x[:, IPSI] - self.psi_ref + np.pi) % (2.0 * np.pi) - np.pi
             sea_valid = (np.abs(self.x[:, IU] - self.sn_speed) <= SHAPED_NOISE_SPEED_TOL) & (
                 np.abs(dpsi) <= SHAPED_NOISE_HEADING_TOL)
-        truncated = ~terminated & ~sea_valid
+        truncated = ~sea_valid  # both flags may be set on one step, as with Gymnasium's TimeLimit
         if cfg.max_episode_steps is not None:
-            truncated |= ~terminated & (self.steps >= cfg.max_episode_steps)
+            truncated = truncated | (self.steps >= cfg.max_episode_steps)
 
         h_err = clean[:, SENSOR_NAMES.index("bow_height")] - self.h_set
         n_broach = (self.aux[:, A_BROACH_NOW:A_BROACH_NOW + 3] > 0.5).sum(axis=1)
@@ -641,15 +641,15 @@ class Batch:
         reward = np.zeros(self.n)
         for k in REWARD_TERMS:
             reward = reward + terms[k]
-        reward = np.nan_to_num(reward, nan=-cfg.reward_weights.crash, posinf=0.0, neginf=-1e6)
-        rows = np.arange(self.n)
-        info = self._physical_info(rows, self.x, self.aux, diag, capsize, hull_slam, flight_lost, bad, terminated,
-                                   sea_valid, depth=depth)
+        if not np.isfinite(reward).all():
+            reward = np.nan_to_num(reward, nan=-cfg.reward_weights.crash, posinf=0.0, neginf=-1e6)
+        info = self._physical_info(slice(None), self.x, self.aux, diag, capsize, hull_slam, flight_lost, bad,
+                                   terminated, sea_valid, depth=depth, t=t1)
         info.update(terms)
         return obs, reward, terminated, truncated, info
 
     def _physical_info(self, rows, x, aux, diag, capsize, hull_slam, flight_lost, bad, crash, sea_valid, *,
-                       depth=None) -> dict[str, np.ndarray]:
+                       depth=None, t=None) -> dict[str, np.ndarray]:
         clean = diag[:, D_SENS:D_SENS + N_SENS]
         if depth is None:
             depth = self._foil_depth(diag)
@@ -672,5 +672,5 @@ class Batch:
             "flight_lost": np.asarray(flight_lost, dtype=bool),
             "numerical_failure": np.asarray(bad, dtype=bool),
             "sea_valid": np.asarray(sea_valid, dtype=bool),
-            "time": self.time[rows].copy(),
+            "time": (self.time[rows] if t is None else t).copy(),
         }

@@ -149,4 +149,6 @@ def observe(measured: np.ndarray, x: np.ndarray, setpoint_height: np.ndarray, se
     raw[:, 11] = (x[:, IPSI] - psi_ref + np.pi) % (2.0 * np.pi) - np.pi
     raw[:, 12:16] = x[:, I_DELTA:I_DELTA + 4]
     obs = raw / scales
-    return np.clip(np.nan_to_num(obs, nan=0.0), -OBS_BOUND, OBS_BOUND).astype(np.float32)
+    if not np.isfinite(obs).all():
+        obs = np.nan_to_num(obs, nan=0.0)
+    return np.clip(obs, -OBS_BOUND, OBS_BOUND).astype(np.float32)
