@@ -2,7 +2,8 @@
 
 One "physics step" is one RK4 step (4 derivative evaluations + the once-per-step flag update) of
 one craft, with the sea sampled at every foil strip, strut and (when it could touch) hull station
-at every stage. ``advance`` loops inside numba, so one Python call does many steps.
+at every stage. ``advance`` loops inside numba, so one Python call does many steps. Each row is
+timed ``--repeat`` times and the best is kept (the machine may be shared).
 
 Rows: each sea x n = 1 (one craft per call) and n = 4096 (batched, split over the cores in
 threads). ``physics_steps_per_s`` counts craft-steps per wall second (n x steps / time); the CPU
@@ -53,10 +54,10 @@ def _sea(kind: str, n: int, dt: float, t_end: float, speed: float):
     return sea.core_view(), "SpectralSea upper-4 Neumann, head sea, 200 components"
 
 
-def _time_rows(model, tr, kind, n, dt, seconds, quick):
+def _time_rows(model, tr, kind, n, dt, seconds, quick, repeat):
     speed = tr.speed
     # calibrate with a short run, then time ~``seconds`` of wall clock
-    probe = 20 if n == 1 else 2
+    probe = 2000 if n == 1 else 2
     view, note = _sea(kind, n, dt, (probe + 10) * dt, speed)
     st = CoreState(np.repeat(tr.state.x, n, axis=0), np.repeat(tr.state.aux, n, axis=0))
     zb = sea_bound(view)
@@ -70,12 +71,15 @@ def _time_rows(model, tr, kind, n, dt, seconds, quick):
     view, note = _sea(kind, n, dt, (steps + 10) * dt, speed)
     zb = sea_bound(view)
     advance(model, st, tr.command, view, 0.0, dt, 2, zeta_bound=zb)
-    c0 = time.process_time()
-    w0 = time.perf_counter()
-    out = advance(model, st, tr.command, view, 0.0, dt, steps, zeta_bound=zb)
-    wall = time.perf_counter() - w0
-    cpu = time.process_time() - c0
-    assert np.isfinite(out.x).all()
+    best_wall = best_cpu = float("inf")
+    for _ in range(repeat):  # best of ``repeat``: the machine may be shared
+        c0 = time.process_time()
+        w0 = time.perf_counter()
+        out = advance(model, st, tr.command, view, 0.0, dt, steps, zeta_bound=zb)
+        best_wall = min(best_wall, time.perf_counter() - w0)
+        best_cpu = min(best_cpu, time.process_time() - c0)
+        assert np.isfinite(out.x).all()
+    wall, cpu = best_wall, best_cpu
     return {"sea": kind, "n": n, "physics_steps_per_s": n * steps / wall, "cpu_steps_per_s": n * steps / cpu,
             "steps": steps, "wall_s": wall, "cpu_s": cpu, "dt": dt, "note": note}
 
@@ -87,6 +91,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dt", type=float, default=0.01, help="physics step [s] (default 0.01 = 100 Hz)")
     ap.add_argument("--seconds", type=float, default=2.0, help="target wall time per row [s]")
     ap.add_argument("--quick", action="store_true", help="10x shorter runs")
+    ap.add_argument("--repeat", type=int, default=3, help="timed repetitions per row (the best is kept)")
     ap.add_argument("--seas", default="calm,shaped_noise,spectral", help="comma-separated seas")
     ap.add_argument("--sizes", default="1,4096", help="comma-separated batch sizes")
     args = ap.parse_args(argv)
@@ -97,7 +102,7 @@ def main(argv: list[str] | None = None) -> int:
     for kind in args.seas.split(","):
         for n in (int(s) for s in args.sizes.split(",")):
             try:
-                row = _time_rows(model, tr, kind, n, args.dt, args.seconds, args.quick)
+                row = _time_rows(model, tr, kind, n, args.dt, args.seconds, args.quick, args.repeat)
             except ImportError as exc:  # a sea generator not merged yet
                 row = {"sea": kind, "n": n, "physics_steps_per_s": float("nan"), "note": f"unavailable: {exc}"}
             rows.append(row)
