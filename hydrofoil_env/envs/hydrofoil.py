@@ -114,7 +114,8 @@ class HydrofoilEnv(gym.Env):
     non-finite state. Truncation: at the episode length (``max_episode_steps`` = 1000 steps = 50 s by
     default, through ``gym.make``'s TimeLimit; the vector env counts itself), or, for the
     shaped-noise sea only, when the craft leaves the condition the sea is valid for (speed more than
-    0.5 m/s or course more than 5 deg from the fitted ones; ``info["sea_valid"]`` is False).
+    0.5 m/s or course more than 5 deg from the fitted ones; ``info["sea_valid"]`` is False). Both flags can be
+    set on the same step (as with Gymnasium's TimeLimit).
 
     ## Arguments
     ``gym.make("hydrofoil_env/Seakeeping-v0", **kwargs)``; units are in the names, values are checked
