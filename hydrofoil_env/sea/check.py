@@ -44,6 +44,8 @@ def random_sea_check(
     target = encounter_psd_hz(spectrum, f, speed, heading)
     m0_target = float(np.sum(target) * (f[1] - f[0]))
     band = band_holding(f, target, 0.9)
+    # log bins need a positive lower edge: start at the first resolved Welch frequency
+    band = (max(band[0], float(f[1])), band[1])
     m0_real = float(np.var(zeta))
     out: dict = {
         "m0_target_m2": spectrum.m0_closed_form,
