@@ -109,14 +109,18 @@ def strip_coefficients(h, vx, vz, delta, ventilated, chord, a, inc, tau, cd0, in
     cll = a * ae
     r = h * ichord
     e = smoothstep(r * iemerge)
-    clv = vent_lift * cll
-    if clv > clmax:
-        clv = clmax
-    elif clv < -clmax:
-        clv = -clmax
-    cdv = cd0 + abs(clv * ae)
-    if ventilated:
-        return e * clv, cdv, ae
+    if ventilated or r < prox:
+        clv = vent_lift * cll
+        if clv > clmax:
+            clv = clmax
+        elif clv < -clmax:
+            clv = -clmax
+        cdv = cd0 + abs(clv * ae)
+        if ventilated:
+            return e * clv, cdv, ae
+    else:
+        clv = 0.0
+        cdv = 0.0
     rr = 16.0 * r * r
     clw = froude * (1.0 + rr) / (2.0 + rr) * cll
     if clw > clmax:
