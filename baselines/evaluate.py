@@ -27,8 +27,16 @@ import numpy as np
 from hydrofoil_env.analysis.metrics import msi_pct, peak_frequency_hz, rms
 from hydrofoil_env.constants import DEG, FOOT, KNOT, G
 from hydrofoil_env.control.acs import TUNINGS
-from hydrofoil_env.craft.model import CraftModel, build_model
+from hydrofoil_env.craft.model import P_MASS, CraftModel, build_model
 from hydrofoil_env.craft.params import CraftParams, ref70
+from hydrofoil_env.envs.mdp import (
+    MAX_HULL_LOAD,
+    MAX_KEEL_IMMERSION,
+    MAX_PITCH,
+    MAX_ROLL,
+    MIN_FOIL_DEPTH,
+    MIN_SPEED_FRACTION,
+)
 from hydrofoil_env.sea.factory import GENERATORS, make_sea, make_spectrum_from_selectors
 from hydrofoil_env.sim.simulate import Trajectory, simulate
 from hydrofoil_env.sim.trim import trim
@@ -50,9 +58,13 @@ METRIC_KEYS = (
 CONTROLLERS = ("acs", "none")
 """Built-in controllers; anything else is taken as the path of a saved SB3 model."""
 
-TERMINATION = {"max_roll": 30.0 * DEG, "max_pitch": 15.0 * DEG, "min_speed_ratio": 0.5}
-"""A run is ``terminated`` (foilborne flight lost) on hull contact, |roll| or |pitch| above these, or
-speed below this fraction of the set-point."""
+TERMINATION = {"max_roll": MAX_ROLL, "max_pitch": MAX_PITCH, "max_keel_immersion": MAX_KEEL_IMMERSION,
+               "max_hull_load": MAX_HULL_LOAD, "min_speed_ratio": MIN_SPEED_FRACTION, "min_foil_depth": MIN_FOIL_DEPTH}
+"""A run is ``terminated`` when, at any instant of the record, the Gymnasium environment would end
+the episode (``hydrofoil_env.envs.mdp``): capsize (|roll| > 30 deg, |pitch - trim| > 15 deg), hull
+slam (keel more than 0.5 m under the surface or hull force above the weight), flight lost (speed
+below 60 % of the set-point or a foil's mean submergence below -0.25 m), or a non-finite state.
+A brief keel touch on a crest counts in ``hull_contacts`` but does not terminate."""
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -105,7 +117,7 @@ def _sea_elevation_bow(model: CraftModel, trj: Trajectory) -> np.ndarray:
 
 
 def metrics_from_trajectory(trj: Trajectory, *, warmup: float, bow_height_setpoint: float,
-                            speed_setpoint: float) -> dict[str, Any]:
+                            speed_setpoint: float, mass_g: float) -> dict[str, Any]:
     """Seakeeping metrics of craft 0 of a trajectory over ``t >= warmup`` (see :data:`METRIC_KEYS`)."""
     dt = trj.dt
     k0 = min(int(round(warmup / dt)), max(0, trj.t.size - 64))
@@ -115,14 +127,18 @@ def metrics_from_trajectory(trj: Trajectory, *, warmup: float, bow_height_setpoi
     azr = rms(az)
     f_acc = peak_frequency_hz(az, dt)
     psi = np.unwrap(trj.eta[0, :, 5])
-    max_roll = float(np.abs(trj.eta[0, :, 3]).max())
-    max_pitch = float(np.abs(trj.eta[0, :, 4]).max())
-    min_speed = float(trj.nu[0, k0:, 0].min())
-    finite = bool(np.isfinite(trj.x).all())
     hull = int(trj.hull_contact_events[0])
-    terminated = (hull > 0 or not finite or max_roll > TERMINATION["max_roll"]
-                  or max_pitch > TERMINATION["max_pitch"]
-                  or min_speed < TERMINATION["min_speed_ratio"] * speed_setpoint)
+    roll = trj.eta[0, :, 3]
+    pitch = trj.eta[0, :, 4]
+    crash = ((np.abs(roll) > TERMINATION["max_roll"])
+             | (np.abs(pitch - trj.eta[0, 0, 4]) > TERMINATION["max_pitch"])
+             | (trj.keel_clearance[0, :] < -TERMINATION["max_keel_immersion"])
+             | (np.abs(trj.tau_hull[0, :, 2]) > TERMINATION["max_hull_load"] * mass_g)
+             | (trj.nu[0, :, 0] < TERMINATION["min_speed_ratio"] * speed_setpoint)
+             | (trj.foil_depth[0, :].min(axis=1) < TERMINATION["min_foil_depth"])
+             | ~np.isfinite(trj.x[0, :]).all(axis=1))
+    terminated = bool(crash.any())
+    t_term = float(trj.t[int(np.argmax(crash))]) if terminated else None
     return {
         "rms_accel_steering_mps2": azr,
         "rms_accel_steering_ftps2": azr / FOOT,
@@ -147,6 +163,7 @@ def metrics_from_trajectory(trj: Trajectory, *, warmup: float, bow_height_setpoi
         "msi_2h_pct": msi_pct(azr, f_acc),
         "mean_speed_kn": float(trj.nu[0, k0:, 0].mean()) / KNOT,
         "terminated": bool(terminated),
+        "terminated_at_s": t_term,
     }
 
 
@@ -240,7 +257,8 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
         from .acs_policy import trim_bow_height
 
         h_set = trim_bow_height(model, tr)
-    m = metrics_from_trajectory(trj, warmup=warmup, bow_height_setpoint=h_set, speed_setpoint=tr.speed)
+    m = metrics_from_trajectory(trj, warmup=warmup, bow_height_setpoint=h_set, speed_setpoint=tr.speed,
+                                mass_g=float(model.scal[P_MASS]) * G)
     meta = {
         "controller": controller,
         "acs_tuning": acs_tuning if controller == "acs" else None,

@@ -45,6 +45,7 @@ import math
 from dataclasses import dataclass, fields, replace
 
 import numpy as np
+from numba import njit
 
 from ..constants import DEG, G
 from ..validation import check_choice, check_range
@@ -125,6 +126,9 @@ class AcsParams:
         alloc: (2, 2) allocation matrix: [symmetric forward flap, aft flap] [rad] =
             alloc @ [heave acceleration up [m/s^2], pitch acceleration [rad/s^2]].
         theta_c: Pitch setpoint [rad] (trim pitch of the design trim).
+        height_bias: Ride-height bias added to the bow-height set-point [m] (negative = fly lower,
+            foils deeper): the rough-water operating height that balances the foil-broach margin
+            (design submergence 1.9 m) against the keel-clearance margin (2.3 m).
         sensor_x: Bow height sensor position forward of the CG [m].
         sensor_y: Bow height sensor position starboard of the CG [m].
         sensor_z: Bow height sensor position below the CG [m].
@@ -161,6 +165,7 @@ class AcsParams:
     k_ui: float = 0.1
     alloc: tuple[tuple[float, float], tuple[float, float]] = _ALLOC_REF70
     theta_c: float = 0.0
+    height_bias: float = -0.3
     sensor_x: float = 10.0
     sensor_y: float = 0.0
     sensor_z: float = 0.0
@@ -175,12 +180,13 @@ class AcsParams:
     def __post_init__(self) -> None:
         check_choice("AcsParams.tuning", self.tuning, TUNINGS)
         for f in fields(self):
-            if f.name in ("tuning", "alloc", "theta_c", "sensor_x", "sensor_y", "sensor_z", "accel_fwd_x",
-                          "accel_aft_x"):
+            if f.name in ("tuning", "alloc", "theta_c", "height_bias", "sensor_x", "sensor_y", "sensor_z",
+                          "accel_fwd_x", "accel_aft_x"):
                 continue
             lo_open = f.name in ("omega_c", "zeta_c", "flap_limit", "rudder_limit", "bank_limit")
             check_range(f"AcsParams.{f.name}", getattr(self, f.name), 0.0, 1e4, lo_open=lo_open)
         check_range("AcsParams.theta_c", self.theta_c, -0.3, 0.3, unit="rad")
+        check_range("AcsParams.height_bias", self.height_bias, -2.0, 2.0, unit="m")
         check_range("AcsParams.bank_limit", self.bank_limit, 0.0, 60 * DEG, lo_open=True, unit="rad")
         for name in ("sensor_x", "sensor_y", "sensor_z", "accel_fwd_x", "accel_aft_x"):
             check_range(f"AcsParams.{name}", getattr(self, name), -100.0, 100.0, unit="m")
@@ -332,9 +338,173 @@ def _clamp_integral(i_new: np.ndarray, i_old: np.ndarray, gain: float, limit: fl
     return np.clip(i_new, -lim, lim)
 
 
+def _check_inputs(state: np.ndarray, measured: np.ndarray, setpoint: np.ndarray, dt: float):
+    x = np.asarray(state, dtype=float)
+    y = np.asarray(measured, dtype=float)
+    sp = np.asarray(setpoint, dtype=float)
+    if x.ndim != 2 or x.shape[1] != NS_ACS:
+        raise ValueError(f"state must have shape (n, {NS_ACS}), got {np.shape(state)}")
+    n = x.shape[0]
+    if y.shape != (n, N_MEASURED):
+        raise ValueError(f"measured must have shape ({n}, {N_MEASURED}), got {np.shape(measured)}")
+    if sp.ndim == 1:
+        sp = sp[None, :]
+    if sp.ndim != 2 or sp.shape[1] != 3 or sp.shape[0] not in (1, n):
+        raise ValueError(f"setpoint must have shape (3,) or ({n}, 3), got {np.shape(setpoint)}")
+    if not (isinstance(dt, (int, float, np.floating)) and 0.0 < dt <= 1.0):
+        dt = check_range("dt", dt, 0.0, 1.0, lo_open=True, unit="s")
+    return x, y, sp, float(dt)
+
+
+def _pack(p: AcsParams, dt: float) -> np.ndarray:
+    """Gains and constants as one float array for the compiled kernel (order: ``_G_*``)."""
+    a = p.alloc
+    lever_c = -p.sensor_x * math.sin(p.theta_c) + p.sensor_z * math.cos(p.theta_c)
+    lp = math.exp(-2.0 * math.pi * p.accel_lp_hz * dt) if p.accel_lp_hz > 0.0 else 0.0
+    return np.array([p.sensor_x, p.sensor_y, p.sensor_z, lever_c + p.height_bias, 2.0 * p.zeta_c * p.omega_c,
+                     p.omega_c * p.omega_c, p.theta_c, lp, p.accel_fwd_x - p.accel_aft_x, p.k_h, p.k_hdot, p.k_hi,
+                     p.k_a, p.k_trough, p.trough_margin, p.k_theta, p.k_q, p.k_thetai, p.k_qdot, a[0][0], a[0][1],
+                     a[1][0], a[1][1], p.bank_limit, p.k_phi, p.k_p, p.k_r, p.k_ri, p.k_u, p.k_ui, p.flap_limit,
+                     p.rudder_limit, p.ih_limit, p.ith_limit, p.ir_limit, p.iu_limit, G, dt])
+
+
+def _sgn(v: float) -> float:
+    return 1.0 if v > 0.0 else (-1.0 if v < 0.0 else 0.0)
+
+
+def _freeze(limit_sign: float, sat_hi_f: bool, sat_lo_f: bool, sat_hi_a: bool, sat_lo_a: bool,
+            push_f: float, push_a: float) -> bool:
+    return ((push_f > 0 and sat_hi_f) or (push_f < 0 and sat_lo_f) or (push_a > 0 and sat_hi_a)
+            or (push_a < 0 and sat_lo_a))
+
+
+def _clamp_i(i_new: float, gain: float, limit: float) -> float:
+    if gain <= 0.0:
+        return 0.0
+    lim = limit / gain
+    return min(max(i_new, -lim), lim)
+
+
+def _kernel(g, x, y, sp, cmd, new):  # pragma: no cover - compiled below; mirrors acs_command_reference
+    n = x.shape[0]
+    dt = g[37]
+    for i in range(n):
+        spi = sp[i] if sp.shape[0] > 1 else sp[0]
+        phi = y[i, 0]
+        theta = y[i, 1]
+        ct = math.cos(theta)
+        st = math.sin(theta)
+        cf = math.cos(phi)
+        sf = math.sin(phi)
+        h_meas = y[i, 9] - g[0] * st + g[1] * ct * sf + g[2] * ct * cf
+        h_set = spi[0] + g[3]
+        init = x[i, 5] > 0.5
+        h_prev = x[i, 6] if init else h_meas
+        v_prev = x[i, 7] if init else 0.0
+        az = y[i, 5]
+        v_pred = v_prev + dt * az
+        h_pred = h_prev + dt * 0.5 * (v_prev + v_pred)
+        e_f = h_meas - h_pred
+        h_hat = h_pred + dt * g[4] * e_f
+        v_hat = v_pred + dt * g[5] * e_f
+        e_h = h_set - h_hat
+        e_th = g[6] - theta
+        ih = x[i, 8]
+        ith = x[i, 9]
+        lp = g[7]
+        qdot_raw = (y[i, 7] - y[i, 8]) / g[8]
+        az_f = lp * x[i, 17] + (1.0 - lp) * az if init else az
+        qdot_f = lp * x[i, 18] + (1.0 - lp) * qdot_raw if init else qdot_raw
+        a_cmd = g[9] * e_h - g[10] * v_hat + g[11] * ih - g[12] * az_f
+        a_cmd -= g[13] * max(h_meas - h_set - g[14], 0.0)
+        al_cmd = g[15] * e_th - g[16] * y[i, 3] + g[17] * ith - g[18] * qdot_f
+        d_sym = g[19] * a_cmd + g[20] * al_cmd
+        d_aft = g[21] * a_cmd + g[22] * al_cmd
+        r_c = spi[1]
+        speed = y[i, 10]
+        phi_c = math.atan(max(speed, 0.0) * r_c / g[36])
+        phi_c = min(max(phi_c, -g[23]), g[23])
+        d_diff = g[24] * (phi_c - phi) - g[25] * y[i, 2]
+        e_r = r_c - y[i, 4]
+        ir = x[i, 10]
+        d_rud = g[26] * e_r + g[27] * ir
+        e_u = spi[2] - speed
+        iu = x[i, 11]
+        raw0 = x[i, 0] + d_sym + d_diff
+        raw1 = x[i, 1] + d_sym - d_diff
+        raw2 = x[i, 2] + d_aft
+        raw3 = x[i, 3] + d_rud
+        raw4 = x[i, 4] + g[28] * e_u + g[29] * iu
+        fl = g[30]
+        rl = g[31]
+        cmd[i, 0] = min(max(raw0, -fl), fl)
+        cmd[i, 1] = min(max(raw1, -fl), fl)
+        cmd[i, 2] = min(max(raw2, -fl), fl)
+        cmd[i, 3] = min(max(raw3, -rl), rl)
+        cmd[i, 4] = min(max(raw4, 0.0), 1.0)
+        hi_f = raw0 > fl or raw1 > fl
+        lo_f = raw0 < -fl or raw1 < -fl
+        hi_a = raw2 > fl
+        lo_a = raw2 < -fl
+        sh = _sgn(e_h)
+        blocked_h = _freeze(0.0, hi_f, lo_f, hi_a, lo_a, _sgn(g[19]) * sh, _sgn(g[21]) * sh)
+        sth = _sgn(e_th)
+        blocked_th = _freeze(0.0, hi_f, lo_f, hi_a, lo_a, _sgn(g[20]) * sth, _sgn(g[22]) * sth)
+        blocked_r = (e_r > 0 and raw3 > rl) or (e_r < 0 and raw3 < -rl)
+        blocked_u = (e_u > 0 and raw4 > 1.0) or (e_u < 0 and raw4 < 0.0)
+        for j in range(x.shape[1]):
+            new[i, j] = x[i, j]
+        new[i, 5] = 1.0
+        new[i, 6] = h_hat
+        new[i, 7] = v_hat
+        new[i, 8] = _clamp_i(ih if blocked_h else ih + dt * e_h, g[11], g[32])
+        new[i, 9] = _clamp_i(ith if blocked_th else ith + dt * e_th, g[17], g[33])
+        new[i, 10] = _clamp_i(ir if blocked_r else ir + dt * e_r, g[27], g[34])
+        new[i, 11] = _clamp_i(iu if blocked_u else iu + dt * e_u, g[29], g[35])
+        for j in range(5):
+            new[i, 12 + j] = cmd[i, j]
+        new[i, 17] = az_f
+        new[i, 18] = qdot_f
+
+
+_sgn = njit(cache=True, inline="always")(_sgn)
+_freeze = njit(cache=True, inline="always")(_freeze)
+_clamp_i = njit(cache=True, inline="always")(_clamp_i)
+_kernel_jit = njit(cache=True, nogil=True)(_kernel)
+
+
 def acs_command(p: AcsParams, state: np.ndarray, measured: np.ndarray, setpoint: np.ndarray,
                 dt: float) -> tuple[np.ndarray, np.ndarray]:
     """One controller step for n craft.
+
+    Args:
+        p: ACS parameters.
+        state: (n, NS_ACS) controller state (from :func:`acs_reset` or the previous call).
+        measured: (n, 11) sensor readings in ``SENSOR_NAMES`` order [SI].
+        setpoint: (n, 3) or (3,): bow-height setpoint [m] (height of the bow sensor above the
+            surface at trim), yaw-rate (helm) command [rad/s], speed setpoint [m/s].
+        dt: Controller period [s].
+
+    Returns:
+        (command (n, 5) within the actuator limits [rad, rad, rad, rad, -], new state (n, NS_ACS)).
+
+    Raises:
+        ValueError: for shape mismatches or a non-positive ``dt``.
+
+    The arithmetic is a compiled (numba) loop over the craft, identical to the NumPy
+    :func:`acs_command_reference` (a test pins them together).
+    """
+    x, y, sp, dt = _check_inputs(state, measured, setpoint, dt)
+    n = x.shape[0]
+    cmd = np.empty((n, 5))
+    new = np.empty_like(x)
+    _kernel_jit(_pack(p, dt), np.ascontiguousarray(x), np.ascontiguousarray(y), np.ascontiguousarray(sp), cmd, new)
+    return cmd, new
+
+
+def acs_command_reference(p: AcsParams, state: np.ndarray, measured: np.ndarray, setpoint: np.ndarray,
+                          dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """NumPy reference of :func:`acs_command` (same arguments and results; slower).
 
     Args:
         p: ACS parameters.
@@ -378,7 +548,7 @@ def acs_command(p: AcsParams, state: np.ndarray, measured: np.ndarray, setpoint:
     lever = -p.sensor_x * st + p.sensor_y * ct * sf + p.sensor_z * ct * cf
     h_meas = y[:, M_BOW] + lever  # CG height above the surface under the sensor [m]
     lever_c = -p.sensor_x * math.sin(p.theta_c) + p.sensor_z * math.cos(p.theta_c)
-    h_set = sp[:, 0] + lever_c
+    h_set = sp[:, 0] + lever_c + p.height_bias
     init = x[:, K_INIT] > 0.5
     h_prev = np.where(init, x[:, K_H], h_meas)
     v_prev = np.where(init, x[:, K_HDOT], 0.0)

@@ -157,3 +157,21 @@ def test_batch_equals_single_rows():
         for i in range(3):
             ui, ss[i] = acs_command(p, ss[i], ys[i], np.array([H0, 0.02, U]), 0.05)
             np.testing.assert_allclose(ub[i], ui[0], rtol=0, atol=1e-15)
+
+
+def test_compiled_law_equals_numpy_reference():
+    from dataclasses import replace
+
+    from hydrofoil_env.control.acs import acs_command_reference
+
+    rng = np.random.default_rng(5)
+    for tuning in ("default", "paper"):
+        p = replace(acs_params(tuning=tuning), accel_lp_hz=1.5, k_qdot=0.5)
+        s1 = s2 = acs_reset(p, np.repeat(TRIM[None], 6, 0))
+        for _ in range(200):
+            y = level(6) + rng.normal(0, 0.5, (6, 11))
+            sp = np.array([H0, rng.normal(0, 0.1), U])
+            u1, s1 = acs_command(p, s1, y, sp, 0.05)
+            u2, s2 = acs_command_reference(p, s2, y, sp, 0.05)
+            np.testing.assert_allclose(u1, u2, rtol=0, atol=1e-13)
+            np.testing.assert_allclose(s1, s2, rtol=0, atol=1e-12)
