@@ -183,6 +183,27 @@ def _advance_serial(model, sea, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, r
                     rec_diag[i], record)
 
 
+def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, parallel) -> None:
+    """Run the kernel on all craft, split into one contiguous chunk per core for n >= 16."""
+    n = x.shape[0]
+    workers = min(os.cpu_count() or 1, n)
+    if parallel is None:
+        parallel = n >= 16
+    if not parallel or workers < 2:
+        _advance_serial(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record)
+        return
+    edges = np.linspace(0, n, workers + 1).astype(int)
+
+    def chunk(a: int, b: int) -> None:
+        _advance_serial(model, _slice_view(sea, a, b), x[a:b], u[a:b], aux[a:b], tt[a:b], dt, n_steps, zb[a:b],
+                        rec_x[a:b], rec_aux[a:b], rec_diag[a:b], record)
+
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        futures = [pool.submit(chunk, int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]
+        for f in futures:
+            f.result()
+
+
 def _writeable(sea: SeaView) -> SeaView:
     """The view with read-only or non-contiguous fields copied.
 
@@ -264,23 +285,7 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
     rec_x = np.empty((n, m, lay.n_state))
     rec_aux = np.empty((n, m, lay.n_aux))
     rec_diag = np.empty((n, m, lay.n_diag))
-    workers = min(os.cpu_count() or 1, n)
-    if parallel is None:
-        parallel = n >= 16
-    if not parallel or workers < 2:
-        _advance_serial(model, sea, x, u, aux, tt, float(dt), int(n_steps), zb, rec_x, rec_aux, rec_diag,
-                        bool(record))
-    else:
-        edges = np.linspace(0, n, workers + 1).astype(int)
-
-        def chunk(a: int, b: int) -> None:
-            _advance_serial(model, _slice_view(sea, a, b), x[a:b], u[a:b], aux[a:b], tt[a:b], float(dt),
-                            int(n_steps), zb[a:b], rec_x[a:b], rec_aux[a:b], rec_diag[a:b], bool(record))
-
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            futures = [pool.submit(chunk, int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]
-            for f in futures:
-                f.result()
+    _run(model, sea, x, u, aux, tt, float(dt), int(n_steps), zb, rec_x, rec_aux, rec_diag, bool(record), parallel)
     new = CoreState(x, aux)
     if record:
         return new, (rec_x, rec_aux, rec_diag)
@@ -309,6 +314,6 @@ def evaluate(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaV
     xdot = np.zeros((n, 1, lay.n_state))
     diag = np.zeros((n, 1, lay.n_diag))
     zb = sea_bound(sea) if zeta_bound is None else np.array(zeta_bound, dtype=float, order="C")
-    _advance_serial(model, sea, state.x.copy(), u, state.aux.copy(), _times(t, n), 0.0, 0, zb, xdot,
-                    np.zeros((n, 1, lay.n_aux)), diag, True)
+    _run(model, sea, state.x.copy(), u, state.aux.copy(), _times(t, n), 0.0, 0, zb, xdot,
+         np.zeros((n, 1, lay.n_aux)), diag, True, None)
     return xdot[:, 0], diag[:, 0]
