@@ -27,21 +27,23 @@ import math
 import os
 import sys
 import time
+from dataclasses import fields
 from typing import Any
 
 import numpy as np
 
 from hydrofoil_env.analysis import superposition as sp
 from hydrofoil_env.constants import DEG, FOOT, KNOT
-from hydrofoil_env.control.acs import TUNINGS
+from hydrofoil_env.control.acs import TUNINGS, AcsParams, acs_params, with_gains
 from hydrofoil_env.craft.model import build_model
 from hydrofoil_env.craft.params import ref70
-from hydrofoil_env.sea.factory import make_spectrum_from_selectors
+from hydrofoil_env.sea.factory import make_sea, make_spectrum_from_selectors
 from hydrofoil_env.sea.sea_states import sea_state_names
 from hydrofoil_env.sim.trim import trim
 from hydrofoil_env.validation import check_choice, check_range
 
-from .evaluate import evaluate, load_controller
+from .acs_policy import AcsPolicy
+from .evaluate import evaluate, load_controller, metrics_from_trajectory
 
 __all__ = ["FIGURES", "build_parser", "main", "plot_superposition", "superpose", "table"]
 
@@ -71,7 +73,7 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
               segment_s: float = 60.0, band_octaves: float = 1.0 / 6.0, coherence_threshold: float = 0.9,
               energy_floor_db: float = 30.0,
               wave_psd: str = "target", settle_s: float | None = None, refine_peaks: int = 0,
-              progress: bool = False) -> dict[str, Any]:
+              acs_gains: dict[str, float] | None = None, progress: bool = False) -> dict[str, Any]:
     """Run the whole comparison (all arguments SI) and return the JSON-able result plus the arrays.
 
     Args:
@@ -102,6 +104,11 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
         refine_peaks: Add discrete points at this many peaks per response of the cross-spectral
             prediction below 1 Hz (:func:`~hydrofoil_env.analysis.superposition.peak_frequencies`;
             the fix for the paper's Fig 10 limitation). 0 = the paper's fixed points only.
+        acs_gains: ACS gains replaced in the tuning (``controller="acs"`` only), e.g.
+            ``{"k_trough": 0.0}`` for a height loop without trough contouring (a broaching case).
+            The random run then goes through the same thin runner as the regular-wave runs
+            (:func:`~hydrofoil_env.analysis.superposition.fly`) with the sea seeded as
+            ``evaluate`` seeds it, because ``evaluate`` takes named tunings only.
         progress: Show a progress bar on stderr.
 
     Returns:
@@ -119,12 +126,27 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
     started = time.perf_counter()
     bar = _progress(3, progress)
     spec = make_spectrum_from_selectors(spectrum, sea_state=sea_state, hs=hs)
-    run = evaluate(controller, sea=sea, spectrum=spectrum, sea_state=sea_state, hs=hs, heading=heading, speed=speed,
-                   duration=duration, dt=dt, control_dt=control_dt, seed=seed, acs_tuning=acs_tuning, warmup=warmup)
+    model = build_model(ref70())  # the craft evaluate() flies
+    tr = trim(model, speed=speed)
+    if acs_gains:
+        if controller != "acs":
+            raise ValueError(f"acs_gains needs controller='acs', got {controller!r}")
+        ctrl = AcsPolicy(model, trim_result=tr, dt=control_dt,
+                         params=with_gains(acs_params(model, tuning=acs_tuning), **acs_gains))
+        sea_rng, noise_rng = (np.random.default_rng(s) for s in np.random.SeedSequence(int(seed)).spawn(2))
+        sea_obj = make_sea(sea, rng=sea_rng, speed=speed, heading=heading, spectrum=spec, dt=dt)
+        trj = sp.fly(model, tr, sea_obj, ctrl, duration, dt=dt, control_dt=control_dt, rng=noise_rng)
+        m = metrics_from_trajectory(trj, warmup=warmup, bow_height_setpoint=ctrl.bow_height, speed_setpoint=tr.speed)
+    else:
+        run = evaluate(controller, sea=sea, spectrum=spectrum, sea_state=sea_state, hs=hs, heading=heading,
+                       speed=speed, duration=duration, dt=dt, control_dt=control_dt, seed=seed, acs_tuning=acs_tuning,
+                       warmup=warmup)
+        trj, m = run.trajectory, run.metrics
+        ctrl = None if controller == "none" else load_controller(controller, model, tuning=acs_tuning, tr=tr,
+                                                                 dt=control_dt, yaw_rate=0.0)
     if bar is not None:
         bar.update(1)
-    model = build_model(ref70())  # the craft evaluate() flew
-    rec = sp.record_from_trajectory(model, run.trajectory).since(warmup)
+    rec = sp.record_from_trajectory(model, trj).since(warmup)
     cont = sp.continuous_method(rec, segment_s=segment_s)
     s_e = sp.wave_psd(spec, cont, speed=speed, heading=heading, kind=wave_psd)
     added = np.zeros(0)
@@ -132,9 +154,6 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
         added = sp.peak_frequencies(cont, s_e, n_peaks=refine_peaks, coherence_threshold=coherence_threshold)
         added = np.array([x for x in added if np.min(np.abs(np.log(f / x))) > 0.03])
         f = np.sort(np.concatenate([f, added]))
-    tr = trim(model, speed=speed)
-    ctrl = None if controller == "none" else load_controller(controller, model, tuning=acs_tuning, tr=tr,
-                                                             dt=control_dt, yaw_rate=0.0)
     amp = sp.sine_amplitudes(f, speed, heading, max_amplitude=max_amplitude, max_steepness=max_steepness)
     disc = sp.discrete_method(model, tr, ctrl, f, speed=speed, heading=heading, amplitude=amp, dt=dt,
                               control_dt=control_dt, linearity_ratio=linearity_ratio, settle_s=settle_s)
@@ -146,11 +165,11 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
     if bar is not None:
         bar.update(1)
         bar.close()
-    m = run.metrics
     lam = [sp.encounter_wave(float(fi), speed, heading)[1] for fi in f]
     doc = {
         "meta": {
-            "controller": controller, "acs_tuning": acs_tuning if controller == "acs" else None, "sea": sea,
+            "controller": controller, "acs_tuning": acs_tuning if controller == "acs" else None,
+            "acs_gains": dict(acs_gains) if acs_gains else None, "sea": sea,
             "spectrum": spectrum, "sea_state": sea_state, "hs_m": spec.hs, "heading_deg": heading / DEG,
             "speed_kn": speed / KNOT, "seed": seed, "duration_s": duration, "warmup_s": warmup, "dt_s": dt,
             "control_dt_s": control_dt, "segment_s": segment_s, "band_octaves": band_octaves,
@@ -332,6 +351,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-steepness", type=float, default=1.0 / 40.0, help="largest regular-wave H / lambda")
     p.add_argument("--settle-s", type=float, default=None,
                    help="transient time of the regular-wave runs [s] (default max(30, 3 lowest periods))")
+    p.add_argument("--acs-gain", action="append", default=[], metavar="NAME=VALUE",
+                   help="replace an ACS gain (repeatable), e.g. k_trough=0 for no trough contouring")
     p.add_argument("--refine-peaks", type=int, default=0,
                    help="add discrete points at this many cross-spectral peaks per response below 1 Hz")
     p.add_argument("--no-linearity-check", action="store_true", help="skip the half-amplitude batch")
@@ -370,6 +391,19 @@ def main(argv: list[str] | None = None) -> int:
     if a.controller not in ("acs", "none") and not (os.path.exists(a.controller)
                                                      or os.path.exists(a.controller + ".zip")):
         p.error(f"--controller must be acs, none or the path of a saved SB3 model, got {a.controller!r}")
+    gains: dict[str, float] = {}
+    known = {f.name for f in fields(AcsParams)}
+    for item in a.acs_gain:
+        name, _, value = item.partition("=")
+        try:
+            v = float(value)
+        except ValueError:
+            v = math.nan
+        if name not in known or not math.isfinite(v):
+            p.error(f"--acs-gain must be NAME=VALUE with NAME an AcsParams field and a finite VALUE, got {item!r}")
+        gains[name] = v
+    if gains and a.controller != "acs":
+        p.error("--acs-gain needs --controller acs")
     sea_state = None if a.hs_m is not None else a.sea_state
     if sea_state is not None and sea_state not in sea_state_names():
         p.error(f"--sea-state must be one of {', '.join(sea_state_names())}, got {sea_state!r}")
@@ -381,7 +415,7 @@ def main(argv: list[str] | None = None) -> int:
                         max_amplitude=0.5 * a.wave_height_ft * FOOT, max_steepness=a.max_steepness,
                         linearity_ratio=None if a.no_linearity_check else 0.5, segment_s=a.segment_s,
                         band_octaves=a.band_octaves, coherence_threshold=a.coherence_threshold,
-                        wave_psd=a.wave_psd, settle_s=a.settle_s, refine_peaks=a.refine_peaks,
+                        wave_psd=a.wave_psd, settle_s=a.settle_s, refine_peaks=a.refine_peaks, acs_gains=gains or None,
                         progress=not a.no_progress)
     except ValueError as exc:
         p.error(str(exc))

@@ -3,10 +3,15 @@
 Runs :func:`baselines.superpose.superpose` (the ``hydrofoil-superpose`` code path) for
 
 * ``paper``: ACS, upper sea state 4 (Neumann), head sea, 40 kn, seed 1 (Figs 8-10), and
-* ``broaching``: the same craft and controller in a rougher sea (default upper sea state 5) where
-  the foils broach, so the flags and the size of the error there show (the paper's Fig 9),
-* optionally ``linear``: a milder sea (``--linear-sea-state``, default sea state 3) where the
-  closed loop stays linear.
+* ``broaching``: the paper case with a weaker height loop (default: trough contouring off,
+  ``k_trough = 0``), where the foils broach, so the flags and the size of the error there show
+  (the paper's Fig 9),
+* unless ``--skip-linear``, ``linear`` (shaped-noise sea) and ``linear_spectral`` (earth-frame
+  spectral sea): a milder sea (``--linear-sea-state``, default sea state 3) where the closed loop
+  stays linear. The spectral sea has the regular waves' exact kinematics, so there the
+  cross-spectral and the discrete H must agree.
+
+Each case takes about a minute (600-s random run + the batched regular-wave runs).
 
 It prints the comparison table of each case and the headline numbers: max |error| below 1 Hz
 per response (points not flagged), the cross-spectral vs discrete agreement where the coherence
@@ -16,7 +21,7 @@ exceeds 0.9, and the broached points. It writes everything as JSON (``--json``) 
 Usage::
 
     python benchmarks/superposition_case.py [--json OUT.json] [--plots DIR] [--duration-s 600]
-        [--broach-sea-state upper-5] [--linear-sea-state 3] [--skip-linear]
+        [--broach-sea-state upper-4] [--broach-gain k_trough=0] [--linear-sea-state 3] [--skip-linear]
 """
 
 from __future__ import annotations
@@ -35,7 +40,9 @@ from hydrofoil_env.constants import KNOT  # noqa: E402
 
 def _headline(name: str, doc: dict) -> list[str]:
     rs = doc["random_sea"]
-    lines = [f"## {name}: {doc['meta']['sea_state']}, {doc['meta']['controller']}, "
+    g = doc["meta"].get("acs_gains")
+    lines = [f"## {name}: {doc['meta']['sea_state']} ({doc['meta']['sea']}), {doc['meta']['controller']}"
+             f"{' ' + str(g) if g else ''}, "
              f"{doc['meta']['speed_kn']:.0f} kn, heading {doc['meta']['heading_deg']:.0f} deg, seed "
              f"{doc['meta']['seed']} (random run: broach onsets {rs['broach_events_per_foil']}, hull contacts "
              f"{rs['hull_contacts']}, flight lost {rs['terminated']}, RMS accel {rs['rms_accel_steering_ftps2']:.2f} "
@@ -62,16 +69,19 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--plots", default=None, help="folder for the PNGs (one sub-folder per case)")
     p.add_argument("--duration-s", type=float, default=600.0, help="random-sea record length [s]")
     p.add_argument("--seed", type=int, default=1)
-    p.add_argument("--broach-sea-state", default="upper-5", help="sea state of the broaching case")
-    p.add_argument("--broach-tuning", default="default", help="ACS tuning of the broaching case")
+    p.add_argument("--broach-sea-state", default="upper-4", help="sea state of the broaching case")
+    p.add_argument("--broach-gain", action="append", default=None, metavar="NAME=VALUE",
+                   help="ACS gain of the broaching case (repeatable; default k_trough=0)")
     p.add_argument("--linear-sea-state", default="3", help="sea state of the linear case")
     p.add_argument("--skip-linear", action="store_true", help="run only the paper and broaching cases")
     p.add_argument("--wave-psd", default="target", choices=["target", "measured"])
     a = p.parse_args(argv)
-    cases = {"paper": dict(sea_state="upper-4", acs_tuning="default"),
-             "broaching": dict(sea_state=a.broach_sea_state, acs_tuning=a.broach_tuning)}
+    gains = {k: float(v) for k, _, v in (g.partition("=") for g in (a.broach_gain or ["k_trough=0"]))}
+    cases = {"paper": dict(sea_state="upper-4"),
+             "broaching": dict(sea_state=a.broach_sea_state, acs_gains=gains)}
     if not a.skip_linear:
-        cases["linear"] = dict(sea_state=a.linear_sea_state, acs_tuning="default")
+        cases["linear"] = dict(sea_state=a.linear_sea_state)
+        cases["linear_spectral"] = dict(sea_state=a.linear_sea_state, sea="spectral")
     out, md = {}, []
     for name, kw in cases.items():
         t0 = time.perf_counter()

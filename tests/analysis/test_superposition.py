@@ -260,6 +260,9 @@ def test_cli_json_keys_and_plots(tmp_path, capsys):
     (["--sea-state", "upper-99"], "--sea-state"),
     (["--frequencies-hz", "-1"], "--frequencies-hz"),
     (["--duration-s", "30"], "--duration-s"),
+    (["--acs-gain", "k_bogus=1"], "--acs-gain"),
+    (["--acs-gain", "k_trough=x"], "--acs-gain"),
+    (["--controller", "none", "--acs-gain", "k_trough=0"], "--acs-gain"),
 ])
 def test_cli_bad_arguments(argv, name, capsys):
     from baselines.superpose import main
