@@ -30,6 +30,7 @@ __all__ = [
     "action_limits",
     "action_space",
     "action_to_surfaces",
+    "obs_scales",
     "observation_space",
     "observe",
     "validate_action",
