@@ -126,7 +126,7 @@ def closed_loop(model: CraftModel, tr: TrimResult, p: AcsParams, *, dt: float = 
 
     _, d0 = evaluate(model, tr.state, tr.command, calm_view(1))
     y0 = d0[0, D_SENS:D_SENS + N_SENS]
-    sp = np.array([y0[9], 0.0, tr.speed])
+    sp = np.array([y0[9] - p.height_bias, 0.0, tr.speed])  # linearise about the biased ride height
     s0 = acs_reset(p, tr.command)
     _, s0 = acs_command(p, s0, y0[None], sp, dt)  # the first call initialises the filter at the trim reading
     if not s0[0, K_INIT] > 0.5 or np.abs(s0[0, [K_IH, K_ITH, K_IR, K_IU]]).max() > 1e-9:

@@ -65,7 +65,7 @@ def test_reset_shape_and_errors():
 def test_at_trim_the_command_is_the_trim_and_inputs_are_not_mutated():
     p = acs_params()
     s = acs_reset(p, TRIM)
-    y = level()
+    y = level(bow_height=H0 + p.height_bias)  # flying at the biased ride height
     sp = np.array([H0, 0.0, U])
     copies = (s.copy(), y.copy(), sp.copy())
     u, s2 = acs_command(p, s, y, sp, 0.05)
