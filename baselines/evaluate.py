@@ -226,6 +226,9 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
         check_range("wave_length", wave_length, 1.0, 2000.0, unit="m")
     if not isinstance(controller, str):
         raise ValueError(f"controller must be a string, got {controller!r}")
+    if controller not in CONTROLLERS and not (os.path.exists(controller) or os.path.exists(controller + ".zip")):
+        raise ValueError(f"controller must be one of {', '.join(CONTROLLERS)} or the path of a saved SB3 model, "
+                         f"got {controller!r} (no such file)")
     model = craft if isinstance(craft, CraftModel) else build_model(ref70() if craft is None else craft)
     tr = trim(model, speed=speed)
     ss = np.random.SeedSequence(int(seed))
