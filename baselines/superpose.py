@@ -43,7 +43,7 @@ from hydrofoil_env.sim.trim import trim
 from hydrofoil_env.validation import check_choice, check_range
 
 from .acs_policy import AcsPolicy
-from .evaluate import evaluate, load_controller, metrics_from_trajectory
+from .evaluate import evaluate, load_controller
 
 __all__ = ["FIGURES", "build_parser", "main", "plot_superposition", "superpose", "table"]
 
@@ -136,7 +136,7 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
         sea_rng, noise_rng = (np.random.default_rng(s) for s in np.random.SeedSequence(int(seed)).spawn(2))
         sea_obj = make_sea(sea, rng=sea_rng, speed=speed, heading=heading, spectrum=spec, dt=dt)
         trj = sp.fly(model, tr, sea_obj, ctrl, duration, dt=dt, control_dt=control_dt, rng=noise_rng)
-        m = metrics_from_trajectory(trj, warmup=warmup, bow_height_setpoint=ctrl.bow_height, speed_setpoint=tr.speed)
+        m = _flight_metrics(trj, warmup)
     else:
         run = evaluate(controller, sea=sea, spectrum=spectrum, sea_state=sea_state, hs=hs, heading=heading,
                        speed=speed, duration=duration, dt=dt, control_dt=control_dt, seed=seed, acs_tuning=acs_tuning,
@@ -195,6 +195,21 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
         "responses": summary,
     }
     return {"json": _jsonable(doc), "discrete": disc, "continuous": cont, "s_e": s_e, "points": points}
+
+
+def _flight_metrics(trj, warmup: float) -> dict[str, Any]:
+    """The few flight numbers the report needs, for runs that do not go through ``evaluate``.
+
+    ``terminated``: hull contact, a non-finite state, or |roll| > 30 deg / |pitch| > 15 deg (the
+    evaluator's main criteria).
+    """
+    k0 = int(round(warmup / trj.dt))
+    s = trj.sensors[0, k0:]
+    hull = int(trj.hull_contact_events[0])
+    lost = (hull > 0 or not bool(np.isfinite(trj.x).all()) or float(np.abs(trj.eta[0, :, 3]).max()) > 30.0 * DEG
+            or float(np.abs(trj.eta[0, :, 4]).max()) > 15.0 * DEG)
+    return {"terminated": bool(lost), "hull_contacts": hull,
+            "rms_accel_steering_ftps2": float(np.std(s[:, 6])) / FOOT, "rms_pitch_deg": float(np.std(s[:, 1])) / DEG}
 
 
 def _jsonable(x: Any) -> Any:

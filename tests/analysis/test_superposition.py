@@ -251,6 +251,13 @@ def test_cli_json_keys_and_plots(tmp_path, capsys):
     assert {"meta", "broaching", "random_sea"} <= set(doc)
     assert (tmp_path / "png" / "fig9_fwd_accel.png").exists()
     assert "max|err|<1Hz" in capsys.readouterr().out
+    # the replaced-gains path (own runner for the random run)
+    rc = main(["--sea", "spectral", "--duration-s", "24", "--segment-s", "6", "--warmup-s", "2",
+               "--frequencies-hz", "0.8", "--settle-s", "5", "--no-linearity-check", "--no-progress",
+               "--acs-gain", "k_trough=0", "--json", str(out)])
+    doc = json.loads(out.read_text())
+    assert rc == 0 and doc["meta"]["acs_gains"] == {"k_trough": 0.0}
+    assert {"terminated", "hull_contacts", "rms_accel_steering_ftps2"} <= set(doc["random_sea"])
 
 
 @pytest.mark.parametrize("argv, name", [
