@@ -55,7 +55,8 @@ def _headline(name: str, doc: dict) -> list[str]:
         return "-" if v is None else f"{v:.2f}"
 
     for r, s in doc["responses"].items():
-        n_ok = sum(1 for p in s["points"] if p["f_hz"] < 1.0 and not (p["broached"] or p["low_wave_energy"]))
+        n_ok = sum(1 for p in s["points"]
+                   if p["f_hz"] < 1.0 and not (p["broached"] or p["hull_contact"] or p["low_wave_energy"]))
         lines.append(f"| {r} | {f(s['max_abs_error_db_below_1hz'])} | {f(s['max_abs_error_db_below_1hz_coherent'])} | "
                      f"{f(s['max_abs_error_db_below_1hz_all'])} | "
                      f"{f(s['max_abs_error_db_broached'])} | {f(s['max_abs_h1_vs_discrete_db_coherent'])} | "
