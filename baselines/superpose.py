@@ -296,7 +296,7 @@ def plot_superposition(result: dict[str, Any], out_dir: str, *, f_max_hz: float 
     for name, pts in points.items():
         unit = sp.RESPONSES[name]
         k, label = _DISPLAY[unit]
-        if cont.rms[name] <= 0.0:
+        if not sp.excited(cont, name):
             continue
         fig, (ax, axc) = plt.subplots(2, 1, figsize=(7.0, 6.0), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
         ax.semilogy(f[sel], k**2 * cont.psd_response[name][sel], "k-", lw=1.2, label="simulated (random sea)")

@@ -78,6 +78,7 @@ __all__ = [
     "discrete_from_record",
     "discrete_method",
     "encounter_wave",
+    "excited",
     "fly",
     "h1_estimate",
     "peak_frequencies",
@@ -490,6 +491,14 @@ class ContinuousResult:
     hull_events: int = 0
 
 
+def excited(cont: ContinuousResult, name: str) -> bool:
+    """Whether response ``name`` moved at all in the random run (RMS above a floor for its unit).
+
+    Roll in a long-crested head sea is zero to rounding: it has no spectrum to compare.
+    """
+    return cont.rms[name] > _ACTIVE_FLOOR.get(RESPONSES.get(name, ""), 0.0)
+
+
 def continuous_method(record: ResponseRecord, *, segment_s: float = 60.0, row: int = 0) -> ContinuousResult:
     """H1 + coherence of every response against the sensor elevation of one random-sea record.
 
@@ -669,8 +678,7 @@ def compare(disc: DiscreteResult, cont: ContinuousResult, s_e: np.ndarray, *, ba
     for m in disc.H:
         if m not in cont.H:
             continue
-        unit = RESPONSES.get(m, "")
-        active = cont.rms[m] > _ACTIVE_FLOOR.get(unit, 0.0)
+        active = excited(cont, m)
         pts = []
         for i, f in enumerate(disc.f_hz):
             sel = _band(cont.f_hz, float(f), bw)

@@ -250,6 +250,7 @@ def test_cli_json_keys_and_plots(tmp_path, capsys):
     assert doc["responses"]["az_fwd"]["points"][0]["f_hz"] == pytest.approx(0.8)
     assert {"meta", "broaching", "random_sea"} <= set(doc)
     assert (tmp_path / "png" / "fig9_fwd_accel.png").exists()
+    assert not (tmp_path / "png" / "superpose_roll.png").exists()  # roll is not excited in a head sea
     assert "max|err|<1Hz" in capsys.readouterr().out
     # the replaced-gains path (own runner for the random run)
     rc = main(["--sea", "spectral", "--duration-s", "24", "--segment-s", "6", "--warmup-s", "2",
