@@ -57,6 +57,8 @@ def distortion(r: EvalResult, *, periods: int = 8) -> dict[str, float]:
     f_e = abs(float(encounter_frequency(np.array([omega]), m["speed_kn"] * KNOT, m["heading_deg"] * DEG)[0])) / (
         2 * math.pi)
     dt = trj.dt
+    avail = int((trj.t[-1] - r.warmup) * f_e)
+    periods = max(1, min(periods, avail))
     n = int(round(periods / f_e / dt))
     a = trj.sensors[0, -n:, 6]
     t = trj.t[-n:]
@@ -82,9 +84,14 @@ def regular_grid(*, heights_ft=(2.5, 5.0, 7.5), lengths_ft=(75.0, 150.0, 300.0),
             bar = tqdm(total=len(grid), desc="regular grid", unit="run", file=sys.stderr)
         except ImportError:  # pragma: no cover
             bar = None
+    from hydrofoil_env.sea.encounter import encounter_frequency
+
     for h, lam in grid:
+        om = math.sqrt(9.80665 * 2 * math.pi / (lam * FOOT))
+        f_e = abs(float(encounter_frequency(np.array([om]), 40.0 * KNOT, heading_deg * DEG)[0])) / (2 * math.pi)
+        dur = max(duration, 20.0 + 8.0 / max(f_e, 1e-3))  # at least 8 encounter periods after the warm-up
         r = evaluate("acs", sea="regular", wave_height=h * FOOT, wave_length=lam * FOOT, heading=heading_deg * DEG,
-                     speed=40.0 * KNOT, duration=duration, warmup=min(20.0, 0.5 * duration), acs_tuning=tuning)
+                     speed=40.0 * KNOT, duration=dur, warmup=20.0, acs_tuning=tuning)
         r.metrics.update(distortion(r))
         runs.append(r)
         if bar is not None:
