@@ -435,13 +435,13 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         p.error(str(exc))
     doc = res["json"]
+    if a.json:
+        with open(a.json, "w") as fh:
+            json.dump(doc, fh, indent=2)
     print(table(doc))
     if a.plots:
         for path in plot_superposition(res, a.plots):
             print(f"wrote {path}", file=sys.stderr)
-    if a.json:
-        with open(a.json, "w") as fh:
-            json.dump(doc, fh, indent=2)
     return 0
 
 
