@@ -21,7 +21,8 @@ exceeds 0.9, and the broached points. It writes everything as JSON (``--json``) 
 Usage::
 
     python benchmarks/superposition_case.py [--json OUT.json] [--plots DIR] [--duration-s 600]
-        [--broach-sea-state upper-4] [--broach-gain k_trough=0] [--linear-sea-state 3] [--skip-linear]
+        [--markdown OUT.md] [--broach-sea-state upper-4] [--broach-gain k_trough=0]
+        [--linear-sea-state 3] [--skip-linear]
 """
 
 from __future__ import annotations
@@ -68,6 +69,7 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--json", default=None, help="write all cases here")
     p.add_argument("--plots", default=None, help="folder for the PNGs (one sub-folder per case)")
+    p.add_argument("--markdown", default=None, help="write the headline tables here (README material)")
     p.add_argument("--duration-s", type=float, default=600.0, help="random-sea record length [s]")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--broach-sea-state", default="upper-4", help="sea state of the broaching case")
@@ -97,6 +99,10 @@ def main(argv: list[str] | None = None) -> int:
         out[name] = doc
         md += _headline(name, doc) + [""]
     print("\n".join(md))
+    if a.markdown:
+        with open(a.markdown, "w") as fh:
+            fh.write("# Linear superposition vs random-sea simulation (benchmarks/superposition_case.py)\n\n"
+                     + "\n".join(md) + "\n")
     if a.json:
         with open(a.json, "w") as fh:
             json.dump(out, fh, indent=2)
