@@ -35,7 +35,21 @@ spectrum analyser's bandwidth would be; |H(f_i)| is held over the band. The erro
 broached a foil, or when the random run broached and the coherence at the point is below the
 threshold (the band the broaching pulses contaminate, paper Fig 9). ``hull_contact`` is flagged
 the same way for keel contacts (slams) in the random run. ``low_coherence`` marks gamma^2 below
-the threshold.
+the threshold. ``low_wave_energy`` marks points where S_e is more than ``energy_floor_db`` below its
+peak. The sea hardly drives the craft there, so those points stay out of the headline errors
+(:func:`summarise`). :func:`peak_frequencies` lists the peaks of the cross-spectral prediction, so
+that discrete points can be added where a sharp peak would fall between them (the paper's Fig 10
+limitation).
+
+What the two methods measure. The discrete H is the small-amplitude response to true Airy
+kinematics, and H1 is the best linear fit of the random run as that run was flown. The two differ
+(i) when the closed loop depends on amplitude (trough contouring, saturation, a foil near the
+surface): the linearity check and the coherence show it; and (ii) when the random sea's
+kinematics are not those of the regular waves. The shaped-noise sea (eq 16) delays the sensor's
+sea to each foil by one constant time per metre. For a real wave that delay depends on the
+frequency, k / omega_e = omega / (g + omega U), so H1 from a shaped-noise run drifts in phase
+from the discrete H as the frequency rises. The earth-frame spectral sea has the exact
+kinematics, and there the two agree.
 
 Valid for headings with one wave per encounter frequency (|psi| <= 90 deg, head to beam seas). In
 following and quartering seas a frequency is met by up to three wavelengths, and each has its own
