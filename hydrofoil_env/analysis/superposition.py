@@ -47,7 +47,7 @@ kinematics, and H1 is the best linear fit of the random run as that run was flow
 surface): the linearity check and the coherence show it; and (ii) when the random sea's
 kinematics are not those of the regular waves. The shaped-noise sea (eq 16) delays the sensor's
 sea to each foil by one constant time per metre. For a real wave that delay depends on the
-frequency, k / omega_e = omega / (g + omega U), so H1 from a shaped-noise run drifts in phase
+frequency, k / omega_e = omega / (g + omega U), so H1 from a shaped-noise run can drift in phase
 from the discrete H as the frequency rises. The earth-frame spectral sea has the exact
 kinematics, and there the two agree.
 
