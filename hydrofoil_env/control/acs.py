@@ -242,11 +242,19 @@ def acs_params(model_or_params: object = None, *, tuning: str = "default") -> Ac
        in the deepest trough, and on REF-70 a ventilated foil does not re-wet at trim lift (see
        the report), so the run is lost. The chosen point is the lowest-acceleration design with
        no broach and no hull contact in that study.
-    5. Roll (k_phi = 1.5, k_p = 0.2 with roll power 9.1 1/s^2 per rad of differential flap and roll
-       damping 10.7 1/s: roll pole pair near -1.4 and -9.5 1/s, stabilising the open-loop roll-sway
-       divergence at +0.91 1/s), yaw rate (k_r = 1.5, k_ri = 1: yaw pole near -9 1/s) and speed
-       (k_u = 0.6, k_ui = 0.1: poles near -0.15 and -0.45 1/s) are classical PI/PD loops placed
-       one decade below the servo bandwidth.
+    5. Roll (k_phi = 1.5, k_p = 0.2 against a differential-flap roll power of 9.1 1/s^2 per rad and
+       roll damping 10.7 1/s), yaw rate (k_r = 1.5, k_ri = 1 against a rudder yaw power of
+       4.1 1/s^2 per rad and yaw damping 2.9 1/s) and speed (k_u = 0.6, k_ui = 0.1 against
+       0.87 m/s^2 per unit throttle) are classical PD/PI loops placed at least a decade below the
+       servo bandwidth.
+
+    Resulting sampled-data closed-loop poles (``design.closed_loop``, 20 Hz, continuous
+    equivalents [1/s]), default tuning: heave -1.14 +- 0.62j; pitch/heave -5.7, -9.6, -15.0;
+    roll/rudder -11.4 +- 8.4j, -14.2, -18.8; sway/yaw -0.41, -0.91 +- 0.87j; speed and
+    integrators -0.06, -0.18, -0.24 +- 0.20j, -0.48 +- 0.23j (the open-loop craft has a lateral
+    divergence at +0.91 1/s). Paper tuning: the same except pitch -8.1 and a slower
+    height/pitch pair -0.15 +- 0.12j. Gain margins of the acceleration feedbacks: k_a and k_qdot
+    go unstable at 1.86 and 1.90 (a 10 Hz oscillation of the sampled loop).
 
     Args:
         model_or_params: A :class:`~hydrofoil_env.craft.params.CraftParams`, a
