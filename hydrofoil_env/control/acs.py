@@ -235,13 +235,16 @@ def acs_params(model_or_params: object = None, *, tuning: str = "default") -> Ac
        by 1 / (1 + k_a); the sampled-data closed loop (20 Hz, servo lag, ``design.closed_loop``)
        goes unstable at the 10 Hz Nyquist frequency for k_a ~ 1.8, so k_a = 1.0 keeps a gain
        margin of ~1.8 (5 dB).
-    4. *Platforming vs contouring.* The filter crossover omega_c = 0.5 rad/s (0.08 Hz) and the
-       trough contouring (k_trough = 10 1/s^2 beyond 0.8 m) were chosen by a trade-off study on
-       the nonlinear model in the paper's sea (upper SS4, seed 1): higher crossovers or height
-       gains contour the 0.3 Hz sea and touch the hull; lower trough gains let a foil ventilate
-       in the deepest trough, and on REF-70 a ventilated foil does not re-wet at trim lift (see
-       the report), so the run is lost. The chosen point is the lowest-acceleration design with
-       no broach and no hull contact in that study.
+    4. *Platforming vs contouring.* The filter crossover omega_c = 0.5 rad/s (0.08 Hz), the trough
+       contouring (k_trough = 10 1/s^2 beyond 0.8 m) and the ride-height bias (-0.3 m) were chosen
+       by a trade-off study on the nonlinear model in the paper's sea (upper SS4, 150-600 s, seeds
+       1-3): higher crossovers or height gains (omega_c 0.8-2, k_h 8-16) contour the 0.3 Hz sea and
+       lose flight; stronger acceleration feedback (k_a 2-5 with a low-pass) or a stiffer pitch loop
+       (k_theta 64-100) platform harder and a forward foil ventilates in the deepest trough; with no
+       bias (or -0.15 m) the same happens. On REF-70 a ventilated foil does not re-wet while it
+       carries trim lift (see the report), so a single ventilation loses the run. The chosen point
+       is the lowest-acceleration design of that study that never ventilated a foil; the keel
+       still touches the highest crests a few times per 600 s (Hs 2.5 m against 4.2 m struts).
     5. Roll (k_phi = 1.5, k_p = 0.2 against a differential-flap roll power of 9.1 1/s^2 per rad and
        roll damping 10.7 1/s), yaw rate (k_r = 1.5, k_ri = 1 against a rudder yaw power of
        4.1 1/s^2 per rad and yaw damping 2.9 1/s) and speed (k_u = 0.6, k_ui = 0.1 against
