@@ -322,7 +322,9 @@ def plot_superposition(result: dict[str, Any], out_dir: str, *, f_max_hz: float 
         ax.set_ylim(top * 10.0 ** (-dynamic_range_db / 10.0), top * 3.0)
         ax.axvline(1.0, color="0.6", lw=0.8, ls=":")
         ax.set_ylabel(f"spectral density [({label})$^2$/Hz]")
-        ax.set_title(f"{name}: {meta['controller']}, {meta['sea_state']}, {meta['speed_kn']:.0f} kn, "
+        gains = meta.get("acs_gains")
+        extra = "" if not gains else " (" + ", ".join(f"{k}={v:g}" for k, v in gains.items()) + ")"
+        ax.set_title(f"{name}: {meta['controller']}{extra}, {meta['sea_state']}, {meta['speed_kn']:.0f} kn, "
                      f"heading {meta['heading_deg']:.0f} deg, seed {meta['seed']}")
         ax.legend(fontsize=8, loc="best")
         ax.grid(True, which="both", alpha=0.3)
