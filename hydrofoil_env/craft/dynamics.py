@@ -12,13 +12,16 @@ Every strip quarter-chord point, strut and immersed hull station gets its own se
 (:func:`hydrofoil_env.sea.core_view.sea_at`, with the body offsets from the CG), the local
 submergence under the instantaneous surface ``h = z_NED + zeta`` and the velocity through the
 water ``v + w x r - R^T v_orbital``. Hull stations are only sampled when they could touch the
-water (``z_keel_NED + zeta_bound > 0``).
+water (``z_keel_NED + zeta_bound > 0``). With ``held`` (the core's ``sea_sampling="step"``) the sea
+of each point is taken from a once-per-step sample (:func:`sea_or_held`) instead; the point
+positions, depths and velocities are still this state's.
 """
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from ..sea.core_view import MODE_COMPONENTS, sea_at
@@ -119,7 +122,7 @@ except ImportError:  # pragma: no cover - older sea package
     _fast_row = None
 _FAST_ROW_MIN = 8 if _fast_row is not None else 1 << 30
 
-__all__ = ["derivative", "derivative_inline", "sea_point", "sea_sample"]
+__all__ = ["derivative", "derivative_inline", "hold_context", "held_point", "sea_or_held", "sea_point", "sea_sample"]
 
 
 @njit(cache=True, nogil=True)
@@ -188,6 +191,72 @@ def sea_sample(s, i, t, x, y, z, dx_b, dy_b):
     return zeta, fac * uh * s.chi_cos[i], fac * uh * s.chi_sin[i], -fac * w
 
 
+@njit(inline="always")
+def sea_or_held(s, i, t, nx, ny, nz, rx, ry, rz, held, hold, j, ctx):
+    """The sea at point j: sampled now at (nx, ny, nz, t), or, if ``held``, the once-per-step sample.
+
+    Held mode (``sea_sampling="step"``): row j of ``hold`` (zeta, v_n, v_e, v_d, filled) is
+    sampled on first use in the step at the midpoint time ``ctx[18]`` and the position
+    :func:`held_point` predicted from the step-start state, and reused by the later stages.
+    """
+    if held and hold[j, 4] != 0.0:
+        return hold[j, 0], hold[j, 1], hold[j, 2], hold[j, 3]
+    if held:
+        sx, sy, sz = held_point(ctx, rx, ry, rz)
+        ts = ctx[18]
+    else:
+        sx, sy, sz = nx, ny, nz
+        ts = t
+    zeta, vn, ve, vd = sea_sample(s, i, ts, sx, sy, sz, rx, ry)
+    if held:
+        hold[j, 0] = zeta
+        hold[j, 1] = vn
+        hold[j, 2] = ve
+        hold[j, 3] = vd
+        hold[j, 4] = 1.0
+    return zeta, vn, ve, vd
+
+
+@njit(inline="always")
+def held_point(ctx, rx, ry, rz):
+    """NED point predicted at the step midpoint for body offset r: p0 + R0 (r + dt/2 (v0 + w0 x r)).
+
+    ``ctx`` holds the state at the step start: R0 (9, row-major), p0 (3), nu0 (6), then the
+    midpoint time and dt/2.
+    """
+    hd = ctx[19]
+    bx = rx + hd * (ctx[12] + ctx[16] * rz - ctx[17] * ry)
+    by = ry + hd * (ctx[13] + ctx[17] * rx - ctx[15] * rz)
+    bz = rz + hd * (ctx[14] + ctx[15] * ry - ctx[16] * rx)
+    return (ctx[9] + ctx[0] * bx + ctx[1] * by + ctx[2] * bz,
+            ctx[10] + ctx[3] * bx + ctx[4] * by + ctx[5] * bz,
+            ctx[11] + ctx[6] * bx + ctx[7] * by + ctx[8] * bz)
+
+
+@njit(cache=True, nogil=True)
+def hold_context(x, t, dt, ctx):
+    """Fill ``ctx`` (20,) for :func:`held_point` from the state ``x`` at the step start t, step dt."""
+    phi, th, psi = x[3], x[4], x[5]
+    cf, sf = math.cos(phi), math.sin(phi)
+    ct, st = math.cos(th), math.sin(th)
+    cp, sp = math.cos(psi), math.sin(psi)
+    ctx[0] = cp * ct
+    ctx[1] = -sp * cf + cp * st * sf
+    ctx[2] = sp * sf + cp * cf * st
+    ctx[3] = sp * ct
+    ctx[4] = cp * cf + sf * st * sp
+    ctx[5] = -cp * sf + st * sp * cf
+    ctx[6] = -st
+    ctx[7] = ct * sf
+    ctx[8] = ct * cf
+    for j in range(3):
+        ctx[9 + j] = x[j]
+    for j in range(6):
+        ctx[12 + j] = x[6 + j]
+    ctx[18] = t + 0.5 * dt
+    ctx[19] = 0.5 * dt
+
+
 @njit(cache=True, nogil=True)
 def _accel_reading(r, dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g):
     """Vertical accelerometer at body offset r: -(specific force)_z - g [m/s^2], + = up."""
@@ -200,7 +269,7 @@ def _accel_reading(r, dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g):
     return gbz - az - g
 
 
-def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full):
+def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full, held, hold, ctx):
     """State derivative of craft ``i`` (writes ``xdot``, ``work`` and, if ``full``, ``diag``).
 
     Args:
@@ -217,6 +286,10 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full)
             strut wetted depth, maximum keel immersion.
         diag: (ND,) output diagnostics (only written if ``full``).
         full: Also evaluate the diagnostics, sensors and every hull station.
+        held: Use the once-per-step sea of ``hold`` (see :func:`sea_or_held`) instead of sampling
+            the sea at (t, this state's points); the bow sensor (``full`` only) is always sampled.
+        hold: (NS + 3 + NH, 5) held sea per strip, strut, hull station (only used if ``held``).
+        ctx: (20,) step-start context of :func:`held_point` (only used if ``held``).
     """
     strip = model.strip
     strut = model.strut
@@ -279,7 +352,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full)
         nx = px + R00 * rx + R01 * ry + R02 * rz
         ny = py + R10 * rx + R11 * ry + R12 * rz
         nz = pz + R20 * rx + R21 * ry + R22 * rz
-        zeta, vn, ve, vd = sea_sample(sea, i, t, nx, ny, nz, rx, ry)
+        zeta, vn, ve, vd = sea_or_held(sea, i, t, nx, ny, nz, rx, ry, rz, held, hold, k, ctx)
         h = nz + zeta
         vx = uu + q * rz - rr * ry - (R00 * vn + R10 * ve + R20 * vd)
         vz = ww + p * ry - q * rx - (R02 * vn + R12 * ve + R22 * vd)
@@ -342,7 +415,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full)
         nx = px + R00 * rx + R01 * ry + R02 * rz
         ny = py + R10 * rx + R11 * ry + R12 * rz
         nz = pz + R20 * rx + R21 * ry + R22 * rz
-        zeta, vn, ve, vd = sea_sample(sea, i, t, nx, ny, nz, rx, ry)
+        zeta, vn, ve, vd = sea_or_held(sea, i, t, nx, ny, nz, rx, ry, rz, held, hold, ns + s, ctx)
         ztip = strut[s, T_ZTIP]
         length = ztip - strut[s, T_ZROOT]
         hw = pz + R20 * rx + R21 * ry + R22 * ztip + zeta
@@ -399,7 +472,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full)
             continue
         nx = px + R00 * rx + R02 * rz
         ny = py + R10 * rx + R12 * rz
-        zeta, vn, ve, vd = sea_sample(sea, i, t, nx, ny, nz, rx, 0.0)
+        zeta, vn, ve, vd = sea_or_held(sea, i, t, nx, ny, nz, rx, 0.0, rz, held, hold, ns + 3 + j, ctx)
         d = nz + zeta
         if d > dmax:
             dmax = d
@@ -510,8 +583,15 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full)
         diag[D_SENS + 10] = uu
 
 
-derivative = njit(cache=True, nogil=True)(_derivative)
-"""Compiled :func:`_derivative` (called by ``evaluate`` and the tests)."""
+_derivative_compiled = njit(cache=True, nogil=True)(_derivative)
+
+
+@njit(cache=True, nogil=True)
+def derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full):
+    """Compiled :func:`_derivative` with the sea sampled at (t, x) (no held sea)."""
+    _derivative_compiled(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full, False,
+                         np.zeros((1, 5)), np.zeros(20))
+
 derivative_inline = njit(inline="always")(_derivative)
 """The same function inlined at numba-IR level into its caller (the RK4 loop has one call site), which
 saves the ~0.3 us per call of passing ~20 array structs."""

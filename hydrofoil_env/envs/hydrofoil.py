@@ -137,12 +137,19 @@ class HydrofoilEnv(gym.Env):
     | ``acs_tuning``        | str            | "default"  | residual: ACS gains ("default" or "paper")     |
     | ``agent_hz``          | float          | 20.0       | agent rate [Hz]; must divide 1 / physics_dt    |
     | ``physics_dt``        | float          | 0.01       | RK4 step [s]                                   |
+    | ``sea_sampling``      | str            | "step"     | sea once per RK4 step ("step") or per stage ("stage") |
     | ``sensor_noise``      | bool           | False      | seeded sensor noise (``SENSOR_NOISE_RMS``)     |
     | ``craft``             | str            | "ref70"    | "ref70" or "ref70_canard"                      |
     | ``reward_weights``    | dict           | None       | overrides of ``RewardWeights`` fields          |
     | ``n_components``      | int            | 200        | spectral sea: components per realisation       |
     | ``max_episode_steps`` | int or None    | None       | unwrapped env's own truncation (make: 1000)    |
     | ``render_mode``       | str or None    | None       | "rgb_array" or "human"                         |
+
+    ``sea_sampling="step"`` samples the sea once per RK4 step (midpoint time, point positions
+    predicted from the step start) and holds it over the four stages: 4x fewer sea evaluations, a
+    2nd-order forcing error (upper sea state 4, 40 kn, ACS: 0.07 % of the RMS steering-station
+    acceleration); ``"stage"`` samples it at every stage (exact, 4th-order RK4). The sensors are
+    always evaluated with the sea at the agent-step instant.
 
     The shaped-noise sea (paper eqs 11-16) is valid on a straight course at constant speed only.
     Sensor noise rms (estimates): bow height 2.5 cm, gyros 0.1 deg, rate gyros 0.05 deg/s,

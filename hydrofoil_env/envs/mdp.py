@@ -5,9 +5,10 @@ VecEnv adapter: :class:`EnvConfig` (validated keyword arguments, SI inside), :cl
 state of n craft with ``reset_rows`` and ``step``). Per agent step, whatever n is, Python makes a
 fixed number of calls: the ACS law (residual mode), one :func:`~hydrofoil_env.sim.core.advance`
 of ``n_substeps`` RK4 steps, one :func:`~hydrofoil_env.sim.core.evaluate` for the sensors at the
-new instant, and NumPy for observation, reward and termination. Only resets (and the streaming
-extension of the shaped-noise tables, every ``SHAPED_NOISE_CHUNK`` seconds per craft) loop over
-craft in Python.
+new instant, and NumPy for observation, reward and termination. The core samples the sea once per
+physics step by default (``sea_sampling="step"``; ``"stage"`` = exact sea at every RK4 stage, 4x
+the sea work). Only resets (and the streaming extension of the shaped-noise tables, every
+``SHAPED_NOISE_CHUNK`` seconds per craft) loop over craft in Python.
 
 Randomness: each craft row owns a ``numpy.random.Generator`` (the single env's ``np_random``,
 or the vector env's per-sub-env generators). A reset of row i draws, in this order, from its
@@ -46,7 +47,7 @@ from ..craft.params import SensorParams, ref70, ref70_canard
 from ..sea.core_view import MODE_TABLE, SeaView
 from ..sea.factory import GENERATORS, make_sea, make_spectrum_from_selectors
 from ..sea.spectra import SPECTRA, WaveSpectrum
-from ..sim.core import advance, evaluate, sea_bound
+from ..sim.core import SEA_SAMPLINGS, advance, evaluate, sea_bound
 from ..sim.state import CoreState
 from ..sim.trim import TrimResult, trim
 from ..validation import check_choice, check_range
@@ -179,6 +180,7 @@ class EnvConfig:
     residual_scale: float
     n_components: int
     acs_tuning: str
+    sea_sampling: str
 
     @property
     def dt(self) -> float:
@@ -192,7 +194,7 @@ def make_config(*, sea: str = "spectral", spectrum: str = "neumann", sea_state: 
                 control: str = "direct", agent_hz: float = 20.0, physics_dt: float = 0.01,
                 max_episode_steps: int | None = None, sensor_noise: bool = False, craft: str = "ref70",
                 reward_weights: RewardWeights | dict | None = None, residual_scale: float = 0.25,
-                n_components: int = 200, acs_tuning: str = "default") -> EnvConfig:
+                n_components: int = 200, acs_tuning: str = "default", sea_sampling: str = "step") -> EnvConfig:
     """Validate the environment keyword arguments (units in the names); see ``HydrofoilEnv``.
 
     Raises:
@@ -219,6 +221,7 @@ def make_config(*, sea: str = "spectral", spectrum: str = "neumann", sea_state: 
         raise ValueError(f"n_components must be an integer in [1, 5000], got {n_components!r}")
     if not isinstance(acs_tuning, str):
         raise ValueError(f"acs_tuning must be a string, got {acs_tuning!r}")
+    check_choice("sea_sampling", sea_sampling, SEA_SAMPLINGS)
     given = [k for k, v in (("sea_state", sea_state), ("hs_m", hs_m), ("wind_speed_kn", wind_speed_kn))
              if v is not None]
     if len(given) > 1:
@@ -236,7 +239,8 @@ def make_config(*, sea: str = "spectral", spectrum: str = "neumann", sea_state: 
     return EnvConfig(sea=sea, spectrum=spectrum, episode=episode, control=control, agent_hz=agent_hz,
                      physics_dt=physics_dt, n_substeps=n_sub, max_episode_steps=max_episode_steps,
                      sensor_noise=bool(sensor_noise), craft=craft, reward_weights=make_weights(reward_weights),
-                     residual_scale=residual_scale, n_components=int(n_components), acs_tuning=acs_tuning)
+                     residual_scale=residual_scale, n_components=int(n_components), acs_tuning=acs_tuning,
+                     sea_sampling=sea_sampling)
 
 
 def merge_options(cfg: EnvConfig, options: dict[str, Any] | None, *, allow: tuple[str, ...] = ()) -> dict:
@@ -598,7 +602,7 @@ class Batch:
         t0 = self.time
         self.sea.ensure(t0, cfg.dt)
         st = advance(self.model, CoreState(self.x, self.aux), u, self.sea.view, t0, cfg.physics_dt,
-                     cfg.n_substeps, zeta_bound=self.sea.zb, validate=False)
+                     cfg.n_substeps, zeta_bound=self.sea.zb, validate=False, sea_sampling=cfg.sea_sampling)
         bad = ~np.isfinite(st.x).all(axis=1)
         x = st.x
         if bad.any():  # keep the last finite state for these rows; they terminate below

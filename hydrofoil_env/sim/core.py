@@ -10,6 +10,16 @@ runs inside numba, so the Python overhead is paid once per call). Per step and c
    re-evaluated with the new flags. Flags never change inside the RK4 stages;
 3. k2, k3, k4 and x_{n+1} = x_n + dt/6 (k1 + 2 k2 + 2 k3 + k4).
 
+Sea sampling (``sea_sampling``): ``"stage"`` (default) samples the sea at every stage's time and
+point positions, so RK4 stays 4th order. ``"step"`` samples it once per step, at the midpoint time
+t + dt/2 and the point positions predicted from the step-start state (x_p + v_p dt/2), and holds
+elevation and orbital velocity for the four stages while the body kinematics (point depths, body
+velocities) stay exact per stage: 4x fewer sea samples, a forcing error O(dt^2) (the scheme is 2nd
+order in waves). Paper case (upper sea state 4, 40 kn head sea, ACS, 60 s, dt = 0.01 s): the RMS
+difference from ``"stage"`` is 0.07 % of the RMS steering-station acceleration and 0.02 % of the RMS
+pitch (``benchmarks/sea_sampling_accuracy.py``). Recorded and final diagnostics are always evaluated
+with the sea sampled at their instant (as :func:`evaluate`).
+
 Commands are held constant over a call (zero-order hold). Each craft is integrated independently,
 so a batch of n gives bit-identical results to n single runs. Large batches are split into one
 contiguous chunk per core and run in threads (the kernel releases the GIL); it is the same compiled
@@ -26,7 +36,7 @@ import numpy as np
 from numba import njit
 
 from ..craft.actuators import servo_saturated
-from ..craft.dynamics import derivative_inline
+from ..craft.dynamics import derivative_inline, hold_context
 from ..craft.layout import (
     A_BROACH_COUNT,
     A_BROACH_NOW,
@@ -54,7 +64,7 @@ from ..sea.core_view import MODE_COMPONENTS, SeaView
 from ..validation import check_range
 from .state import CoreState, layout, validate_command, validate_state
 
-__all__ = ["advance", "evaluate", "sea_bound", "step"]
+__all__ = ["SEA_SAMPLINGS", "advance", "evaluate", "sea_bound", "step"]
 
 
 @njit(cache=True, nogil=True)
@@ -124,79 +134,109 @@ def update_flags(model, x, u, aux, work):
 
 
 @njit(cache=True, nogil=True)
-def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record):
+def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final,
+                t_fin, fin_xdot, fin_diag):
     """Advance craft ``i`` by ``n_steps`` RK4 steps in place (``x``, ``aux``), optionally recording.
 
     When ``record`` is set, ``rec_x[s]``, ``rec_aux[s]`` and ``rec_diag[s]`` receive the state,
-    flags and diagnostics at the *start* of step s (time t0 + s dt). With ``n_steps = 0`` and
-    ``record`` (and room for one record) it only evaluates: the state derivative goes to
-    ``rec_x[0]`` and the diagnostics to ``rec_diag[0]`` (one compiled copy of the derivative serves
-    both stepping and evaluation, which keeps the first-import compile time down).
+    flags and diagnostics at the *start* of step s (time t0 + s dt). ``held`` selects
+    ``sea_sampling="step"``: the sea of every point is sampled once per step (midpoint time, position
+    predicted from the step-start state) and held for the four stages; the recorded diagnostics
+    are still evaluated with the sea sampled at (t0 + s dt, x) (one extra evaluation per recorded
+    step), so they are what :func:`evaluate` returns for that state and flags. With ``final`` the
+    derivative and diagnostics of the end state at time ``t_fin`` (sea sampled exactly, flags
+    untouched, as :func:`evaluate`) go to ``fin_xdot`` and ``fin_diag``; ``n_steps = 0`` with
+    ``final`` is :func:`evaluate`.
     """
     nx = x.shape[0]
     ns = model.strip.shape[0]
-    ks = np.empty((4, nx))
+    ks = np.empty((5, nx))
     xs = np.empty(nx)
     work = np.empty(2 * ns + 7)
     diag = np.empty(43 + 2 * ns)
+    hold = np.zeros((ns + 3 + model.hull.shape[0], 5))
+    ctx = np.zeros(20)
     h = 0.5 * dt
-    if n_steps == 0 and record and rec_x.shape[0] > 0:
-        # evaluation only: derivative into rec_x[0], diagnostics into rec_diag[0]; flags untouched
-        derivative_inline(model, sea, i, t0, x, u, aux, zb, rec_x[0], work, rec_diag[0], True)
-        return
     for s in range(n_steps):
         t = t0 + s * dt
+        if held:
+            hold_context(x, t, dt, ctx)
+            hold[:, 4] = 0.0
         stage = 0
         checked = False
-        # one call site for the (inlined) derivative: stages 0-3, stage 0 again if a flag changed
-        while stage < 4:
-            if stage == 0:
+        # one call site for the (inlined) derivative: stages 0-3, stage 0 again if a flag changed,
+        # and (held sea, recording) stage 4 = the diagnostics at the step start with the sea sampled
+        while stage < 5:
+            if stage == 0 or stage == 4:
                 for j in range(nx):
                     xs[j] = x[j]
                 ts = t
-                full = record
+                full = record if stage == 4 or not held else False
+                hs = held and stage == 0
             else:
                 c = h if stage < 3 else dt
                 for j in range(nx):
                     xs[j] = x[j] + c * ks[stage - 1, j]
                 ts = t + c
                 full = False
-            derivative_inline(model, sea, i, ts, xs, u, aux, zb, ks[stage], work, diag, full)
+                hs = held
+            derivative_inline(model, sea, i, ts, xs, u, aux, zb, ks[stage], work, diag, full, hs, hold, ctx)
             if stage == 0:
                 if not checked:
                     checked = True
                     if update_flags(model, x, u, aux, work):
                         continue
                 if record:
+                    if held:
+                        stage = 4
+                        continue
                     rec_x[s, :] = x
                     rec_aux[s, :] = aux
                     rec_diag[s, :] = diag
+            elif stage == 4:
+                rec_x[s, :] = x
+                rec_aux[s, :] = aux
+                rec_diag[s, :] = diag
+                stage = 1
+                continue
             stage += 1
+            if stage == 4:
+                break
         for j in range(nx):
             x[j] = x[j] + (dt / 6.0) * (ks[0, j] + 2.0 * ks[1, j] + 2.0 * ks[2, j] + ks[3, j])
+    if final:
+        # end-state evaluation: derivative into fin_xdot, diagnostics into fin_diag; flags untouched
+        derivative_inline(model, sea, i, t_fin, x, u, aux, zb, fin_xdot, work, fin_diag, True, False, hold, ctx)
 
 
 @njit(cache=True, nogil=True)
-def _advance_serial(model, sea, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record):
+def _advance_serial(model, sea, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final,
+                    t_fin, fin_xdot, fin_diag):
     for i in range(x.shape[0]):
         advance_one(model, sea, i, x[i], u[i], aux[i], t[i], dt, n_steps, zb[i], rec_x[i], rec_aux[i],
-                    rec_diag[i], record)
+                    rec_diag[i], record, held, final, t_fin[i], fin_xdot[i], fin_diag[i])
 
 
-def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, parallel) -> None:
+def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, parallel, held=False,
+         final=False, t_fin=None, fin_xdot=None, fin_diag=None) -> None:
     """Run the kernel on all craft, split into one contiguous chunk per core for n >= 16."""
     n = x.shape[0]
+    if t_fin is None:
+        t_fin = tt
+        fin_xdot = fin_diag = np.empty((n, 0))
     workers = min(os.cpu_count() or 1, n)
     if parallel is None:
         parallel = n >= 16
     if not parallel or workers < 2:
-        _advance_serial(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record)
+        _advance_serial(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final,
+                        t_fin, fin_xdot, fin_diag)
         return
     edges = np.linspace(0, n, workers + 1).astype(int)
 
     def chunk(a: int, b: int) -> None:
         _advance_serial(model, _slice_view(sea, a, b), x[a:b], u[a:b], aux[a:b], tt[a:b], dt, n_steps, zb[a:b],
-                        rec_x[a:b], rec_aux[a:b], rec_diag[a:b], record)
+                        rec_x[a:b], rec_aux[a:b], rec_diag[a:b], record, held, final, t_fin[a:b], fin_xdot[a:b],
+                        fin_diag[a:b])
 
     with ThreadPoolExecutor(max_workers=workers) as pool:
         futures = [pool.submit(chunk, int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]
@@ -241,9 +281,26 @@ def _times(t: float | np.ndarray, n: int) -> np.ndarray:
     return tt
 
 
+SEA_SAMPLINGS = ("stage", "step")
+"""Sea sampling of the RK4 step: ``"stage"`` samples the sea at every stage's time and point
+positions (exact forcing, RK4 stays 4th order); ``"step"`` samples it once per step, at the midpoint
+time t + dt/2 and the point positions predicted from the step-start state (x_p + v_p dt/2), and
+holds it for the four stages while the body kinematics stay exact per stage (submergence =
+z_point(stage) + zeta_held): 4x fewer sea samples, forcing error O(dt^2)."""
+
+
+def _held(sea_sampling: str) -> bool:
+    if sea_sampling == "stage":
+        return False
+    if sea_sampling == "step":
+        return True
+    raise ValueError(f"sea_sampling must be one of {SEA_SAMPLINGS}, got {sea_sampling!r}")
+
+
 def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaView, t: float | np.ndarray,
             dt: float, n_steps: int, *, record: bool = False, zeta_bound: np.ndarray | None = None,
-            parallel: bool | None = None, validate: bool = True):
+            parallel: bool | None = None, validate: bool = True, sea_sampling: str = "stage",
+            final_diag: bool = False, t_final: float | np.ndarray | None = None):
     """Advance n craft by ``n_steps`` fixed RK4 steps with the command held.
 
     Args:
@@ -254,14 +311,23 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
         t: Start time [s] (scalar or (n,)).
         dt: Physics step [s].
         n_steps: Number of steps (>= 0).
-        record: Also return the per-step records (x, aux, diag) at the start of each step.
+        record: Also return the per-step records (x, aux, diag) at the start of each step (the
+            diagnostics always with the sea sampled at that instant, as :func:`evaluate`).
         zeta_bound: Optional precomputed :func:`sea_bound` (saves work when called repeatedly).
         parallel: Split the batch over the cores in threads (default: n >= 16).
         validate: Check state and command (cheap; turn off only in trusted inner loops).
+        sea_sampling: ``"stage"`` (default, exact sea at every RK4 stage) or ``"step"`` (sea sampled
+            once per step and held, see :data:`SEA_SAMPLINGS`).
+        final_diag: Also return the diagnostics (n, ND) of the end state, from the same kernel call;
+            equal to ``evaluate(model, new_state, command, sea, t_final)[1]``.
+        t_final: Time of the end-state diagnostics [s] (scalar or (n,); default ``t + n_steps dt``).
 
     Returns:
-        The new :class:`CoreState`, or ``(state, (rec_x, rec_aux, rec_diag))`` if ``record``.
+        The new :class:`CoreState`; ``(state, (rec_x, rec_aux, rec_diag))`` if ``record``; with
+        ``final_diag`` the end-state diagnostics are appended: ``(state, diag)`` or
+        ``(state, records, diag)``.
     """
+    held = _held(sea_sampling)
     if validate:
         state = validate_state(model, state)
         n = state.x.shape[0]
@@ -285,22 +351,33 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
     rec_x = np.empty((n, m, lay.n_state))
     rec_aux = np.empty((n, m, lay.n_aux))
     rec_diag = np.empty((n, m, lay.n_diag))
-    _run(model, sea, x, u, aux, tt, float(dt), int(n_steps), zb, rec_x, rec_aux, rec_diag, bool(record), parallel)
+    if final_diag:
+        t_fin = tt + int(n_steps) * float(dt) if t_final is None else _times(t_final, n)
+        fin_xdot = np.empty((n, lay.n_state))
+        fin_diag = np.empty((n, lay.n_diag))
+        _run(model, sea, x, u, aux, tt, float(dt), int(n_steps), zb, rec_x, rec_aux, rec_diag, bool(record),
+             parallel, held, True, t_fin, fin_xdot, fin_diag)
+    else:
+        _run(model, sea, x, u, aux, tt, float(dt), int(n_steps), zb, rec_x, rec_aux, rec_diag, bool(record),
+             parallel, held)
     new = CoreState(x, aux)
-    if record:
-        return new, (rec_x, rec_aux, rec_diag)
-    return new
+    out = (new, (rec_x, rec_aux, rec_diag)) if record else (new,)
+    if final_diag:
+        out = (*out, fin_diag)
+    return out if len(out) > 1 else new
 
 
 def step(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaView, t: float | np.ndarray,
-         dt: float) -> CoreState:
+         dt: float, *, sea_sampling: str = "stage") -> CoreState:
     """One RK4 step of n craft (see :func:`advance`)."""
-    return advance(model, state, command, sea, t, dt, 1)
+    return advance(model, state, command, sea, t, dt, 1, sea_sampling=sea_sampling)
 
 
 def evaluate(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaView,
              t: float | np.ndarray = 0.0, *, zeta_bound: np.ndarray | None = None):
     """State derivative and diagnostics (forces, sensors, submergence) of n craft at one instant.
+
+    The sea is sampled at t and the state's points (there is no step to hold it over).
 
     Returns:
         (xdot (n, NX), diag (n, ND)).
@@ -311,9 +388,11 @@ def evaluate(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaV
     _check_sea(sea, n)
     sea = _writeable(sea)
     lay = layout(model)
-    xdot = np.zeros((n, 1, lay.n_state))
-    diag = np.zeros((n, 1, lay.n_diag))
+    xdot = np.zeros((n, lay.n_state))
+    diag = np.zeros((n, lay.n_diag))
     zb = sea_bound(sea) if zeta_bound is None else np.array(zeta_bound, dtype=float, order="C")
-    _run(model, sea, state.x.copy(), u, state.aux.copy(), _times(t, n), 0.0, 0, zb, xdot,
-         np.zeros((n, 1, lay.n_aux)), diag, True, None)
-    return xdot[:, 0], diag[:, 0]
+    e = np.empty((n, 0, 0))
+    tt = _times(t, n)
+    _run(model, sea, state.x.copy(), u, state.aux.copy(), tt, 0.0, 0, zb, e, e, e, False, None, False, True, tt,
+         xdot, diag)
+    return xdot, diag

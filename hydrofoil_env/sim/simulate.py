@@ -35,8 +35,8 @@ from ..craft.model import S_Y, CraftModel, build_model
 from ..craft.params import CraftParams
 from ..craft.sensors import SensorFilter, sensor_index
 from ..sea.core_view import SeaView
-from ..validation import check_range
-from .core import advance, evaluate, sea_bound
+from ..validation import check_choice, check_range
+from .core import SEA_SAMPLINGS, advance, evaluate, sea_bound
 from .state import CoreState, layout, validate_command, validate_state
 from .trim import TrimResult, trim
 
@@ -146,7 +146,7 @@ def _resolve_sea(sea: object, t_end: float) -> SeaView:
 def simulate(craft: CraftParams | CraftModel, sea: object, command: np.ndarray | CommandFn | None,
              duration: float, dt: float = 0.01, *, initial: CoreState | TrimResult | None = None,
              t0: float = 0.0, control_dt: float | None = None, rng: np.random.Generator | None = None,
-             parallel: bool | None = None) -> Trajectory:
+             parallel: bool | None = None, sea_sampling: str = "step") -> Trajectory:
     """Fly n craft through a sea and record everything.
 
     Args:
@@ -163,11 +163,17 @@ def simulate(craft: CraftParams | CraftModel, sea: object, command: np.ndarray |
         control_dt: Controller period [s] for a callable command (default ``dt``; rounded to steps).
         rng: Seeded generator for sensor noise (``None`` = no noise).
         parallel: Passed to :func:`~hydrofoil_env.sim.core.advance`.
+        sea_sampling: ``"step"`` (default: the sea sampled once per RK4 step and held, 4x fewer sea
+            samples in the integration; the paper case differs from ``"stage"`` by < 0.1 % of the RMS
+            motions) or ``"stage"`` (exact sea at every RK4 stage, 4th order); see
+            :data:`~hydrofoil_env.sim.core.SEA_SAMPLINGS`. The recorded sensors and diagnostics are
+            evaluated with the sea at each instant either way.
 
     Returns:
         The :class:`Trajectory`.
     """
     model = craft if isinstance(craft, CraftModel) else build_model(craft)
+    check_choice("sea_sampling", sea_sampling, SEA_SAMPLINGS)
     check_range("duration", duration, 0.0, 1e6, unit="s")
     check_range("dt", dt, 0.0, 1.0, lo_open=True, unit="s")
     t0 = check_range("t0", t0)
@@ -208,7 +214,7 @@ def simulate(craft: CraftParams | CraftModel, sea: object, command: np.ndarray |
         if k1 <= k0:
             return
         st, (rx, ra, rd) = advance(model, st, u, view, t0 + k0 * dt, dt, k1 - k0, record=True, zeta_bound=zb,
-                                   parallel=parallel, validate=False)
+                                   parallel=parallel, validate=False, sea_sampling=sea_sampling)
         xs[:, k0:k1] = rx
         auxs[:, k0:k1] = ra
         diags[:, k0:k1] = rd

@@ -1,0 +1,82 @@
+"""``sea_sampling="step"`` (sea held over the RK4 step) and ``advance(..., final_diag=True)``."""
+
+import numpy as np
+import pytest
+from conftest import regular_head_sea
+
+from hydrofoil_env.constants import DEG
+from hydrofoil_env.sea.core_view import components_view
+from hydrofoil_env.sim import CoreState, advance, evaluate
+
+
+def _state(trimmed):
+    x = trimmed.state.x.copy()
+    x[0, 3] = 0.5 * DEG
+    x[0, 8] = 0.2
+    return CoreState(x, trimmed.state.aux)
+
+
+def _run(model, state, cmd, sea, dt, duration, mode):
+    return advance(model, state, cmd, sea, 0.0, dt, int(round(duration / dt)), sea_sampling=mode).x[0]
+
+
+def test_step_mode_is_second_order_and_close_to_stage(model, trimmed):
+    sea = regular_head_sea(1, height=1.0, length=40.0, phase=0.4)
+    st = _state(trimmed)
+    cmd = trimmed.command.copy()
+    cmd[3] = 0.5 * DEG
+    idx = [2, 3, 4, 6, 7, 8, 9, 10, 11]
+    x1, x2, x4 = (_run(model, st, cmd, sea, dt, 2.0, "step")[idx] for dt in (0.02, 0.01, 0.005))
+    e1 = np.abs(x1 - x2).max()
+    e2 = np.abs(x2 - x4).max()
+    order = np.log2(e1 / e2)
+    assert 1.8 < order < 2.3
+    ref = _run(model, st, cmd, sea, 0.0025, 2.0, "stage")[idx]
+    assert np.abs(x2 - ref).max() < 1e-4  # at the chosen 100 Hz step
+
+
+def test_step_mode_calm_water_equals_stage(model, trimmed):
+    """With no waves there is nothing to hold: both modes give the same numbers."""
+    sea = components_view(*(np.zeros((1, 0)) for _ in range(5)))
+    a = advance(model, _state(trimmed), trimmed.command, sea, 0.0, 0.01, 100, sea_sampling="stage")
+    b = advance(model, _state(trimmed), trimmed.command, sea, 0.0, 0.01, 100, sea_sampling="step")
+    assert np.array_equal(a.x, b.x) and np.array_equal(a.aux, b.aux)
+
+
+@pytest.mark.parametrize("mode", ["stage", "step"])
+def test_final_diag_and_records_equal_evaluate(model, trimmed, mode):
+    n = 20  # threaded split
+    rng = np.random.default_rng(3)
+    amp = rng.uniform(0.05, 0.4, (n, 3))
+    omega = rng.uniform(0.8, 2.0, (n, 3))
+    k = omega**2 / 9.80665
+    head = rng.uniform(-0.5, 0.5, (n, 3)) + np.pi
+    sea = components_view(amp, omega, k * np.cos(head), k * np.sin(head), rng.uniform(0, 2 * np.pi, (n, 3)))
+    x = np.repeat(trimmed.state.x, n, axis=0)
+    x[:, 2] += rng.uniform(-0.2, 0.2, n)
+    st = CoreState(x, np.repeat(trimmed.state.aux, n, axis=0))
+    plain = advance(model, st, trimmed.command, sea, 0.3, 0.01, 50, sea_sampling=mode)
+    new, (rx, ra, rd), fin = advance(model, st, trimmed.command, sea, 0.3, 0.01, 50, sea_sampling=mode,
+                                     record=True, final_diag=True)
+    assert np.array_equal(plain.x, new.x) and np.array_equal(plain.aux, new.aux)  # recording changes nothing
+    _, d_end = evaluate(model, new, trimmed.command, sea, 0.3 + 50 * 0.01)
+    assert np.array_equal(fin, d_end)
+    s2, fin2 = advance(model, st, trimmed.command, sea, 0.3, 0.01, 50, sea_sampling=mode, final_diag=True,
+                       t_final=0.8)
+    assert np.array_equal(s2.x, new.x)
+    assert np.array_equal(fin2, evaluate(model, new, trimmed.command, sea, 0.8)[1])
+    # records: the diagnostics at each step start with the sea at that instant and the step's flags
+    for s in (0, 17, 49):
+        _, d = evaluate(model, CoreState(rx[:, s], ra[:, s]), trimmed.command, sea, 0.3 + s * 0.01)
+        assert np.array_equal(rd[:, s], d)
+    # batch of n equals n single runs
+    for i in (0, 7, n - 1):
+        one = components_view(*(f[i:i + 1] for f in sea[1:6]))
+        si = advance(model, CoreState(x[i:i + 1], st.aux[i:i + 1]), trimmed.command, one, 0.3, 0.01, 50,
+                     sea_sampling=mode)
+        assert np.array_equal(si.x[0], new.x[i])
+
+
+def test_sea_sampling_is_validated(model, trimmed):
+    with pytest.raises(ValueError, match="sea_sampling"):
+        advance(model, trimmed.state, trimmed.command, regular_head_sea(1), 0.0, 0.01, 1, sea_sampling="exact")
