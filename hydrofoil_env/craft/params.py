@@ -341,7 +341,10 @@ class HydroParams:
         flap_drag: Flap drag coefficient per (delta / 10 deg)^2 [-].
         vent_inception: A wetted strip ventilates when h/c falls below this [-].
         rewet_depth: A ventilated strip re-wets when h/c exceeds this [-] ...
-        rewet_alpha: ... and |alpha_eff| is below this [rad].
+        rewet_alpha: ... and |alpha_eff| is below this [rad]. alpha_eff is measured from the
+            zero-lift line and includes incidence and flap (about 4.1-4.9 deg at trim lift), so
+            physics.md's "alpha below about 4 deg" (a flow angle) is read here as 6.5 deg: a
+            loaded foil pushed back below one chord re-attaches, an over-loaded one does not.
         vent_lift_factor: Ventilated lift / wetted lift (Tulin pi/2 alpha vs 2 pi alpha) [-].
         proximity_depth: Wetted strips blend to the ventilated lift below this h/c [-].
         emergence_depth: Lift ramps to zero as h/c goes from this to 0 (strip leaving the water) [-].
@@ -356,7 +359,7 @@ class HydroParams:
     flap_drag: float = 0.015
     vent_inception: float = 0.1
     rewet_depth: float = 1.0
-    rewet_alpha: float = 4.0 * DEG
+    rewet_alpha: float = 6.5 * DEG
     vent_lift_factor: float = 0.25
     proximity_depth: float = 0.5
     emergence_depth: float = 0.1
