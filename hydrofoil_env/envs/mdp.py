@@ -4,11 +4,12 @@ One implementation serves the single env (a batch of one), the Gymnasium vector 
 VecEnv adapter: :class:`EnvConfig` (validated keyword arguments, SI inside), :class:`Batch` (the
 state of n craft with ``reset_rows`` and ``step``). Per agent step, whatever n is, Python makes a
 fixed number of calls: the ACS law (residual mode), one :func:`~hydrofoil_env.sim.core.advance`
-of ``n_substeps`` RK4 steps, one :func:`~hydrofoil_env.sim.core.evaluate` for the sensors at the
-new instant, and NumPy for observation, reward and termination. The core samples the sea once per
-physics step by default (``sea_sampling="step"``; ``"stage"`` = exact sea at every RK4 stage, 4x
-the sea work). Only resets (and the streaming extension of the shaped-noise tables, every
-``SHAPED_NOISE_CHUNK`` seconds per craft) loop over craft in Python.
+of ``n_substeps`` RK4 steps that also returns the sensors and diagnostics at the new instant
+(``final_diag``; equal to :func:`~hydrofoil_env.sim.core.evaluate` there), and NumPy for
+observation, reward and termination. The core samples the sea once per physics step by default
+(``sea_sampling="step"``; ``"stage"`` = exact sea at every RK4 stage, 4x the sea work). Only
+resets (and the streaming extension of the shaped-noise tables, every ``SHAPED_NOISE_CHUNK``
+seconds per craft) loop over craft in Python.
 
 Randomness: each craft row owns a ``numpy.random.Generator`` (the single env's ``np_random``,
 or the vector env's per-sub-env generators). A reset of row i draws, in this order, from its
@@ -601,19 +602,23 @@ class Batch:
         u_prev = self.u
         t0 = self.time
         self.sea.ensure(t0, cfg.dt)
-        st = advance(self.model, CoreState(self.x, self.aux), u, self.sea.view, t0, cfg.physics_dt,
-                     cfg.n_substeps, zeta_bound=self.sea.zb, validate=False, sea_sampling=cfg.sea_sampling)
+        t1 = ((self.steps + 1) * cfg.n_substeps) * cfg.physics_dt  # = self.time after this step
+        # one kernel call: the substeps and the sensors/diagnostics at the new instant
+        st, diag = advance(self.model, CoreState(self.x, self.aux), u, self.sea.view, t0, cfg.physics_dt,
+                           cfg.n_substeps, zeta_bound=self.sea.zb, validate=False, sea_sampling=cfg.sea_sampling,
+                           final_diag=True, t_final=t1)
         bad = ~np.isfinite(st.x).all(axis=1)
         x = st.x
         if bad.any():  # keep the last finite state for these rows; they terminate below
             x = x.copy()
             x[bad] = self.x[bad]
+            rows = np.flatnonzero(bad)
+            _, diag[rows] = evaluate(self.model, CoreState(x[rows], st.aux[rows]), u[rows],
+                                     self.sea.rows_view(rows), t1[rows], zeta_bound=self.sea.zb[rows])
         self.x = x
         self.aux = st.aux
         self.u = u
         self.steps = self.steps + 1
-        t1 = self.time
-        _, diag = evaluate(self.model, CoreState(self.x, self.aux), u, self.sea.view, t1, zeta_bound=self.sea.zb)
         clean = diag[:, D_SENS:D_SENS + N_SENS]
         self.measured = self._noisy(clean, slice(None))
         obs = spaces.observe(self.measured, self.x, self.h_set, self.v_set, self.psi_ref, self.scales)
