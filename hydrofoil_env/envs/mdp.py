@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numba import njit
 
 from ..constants import DEG, KNOT, G, deg_to_rad, ft_to_m, kn_to_mps
 from ..craft.layout import (
@@ -430,6 +431,19 @@ def _craft_params(cfg: EnvConfig):
     return (ref70 if cfg.craft == "ref70" else ref70_canard)(sensors=sens)
 
 
+@njit(cache=True, nogil=True)
+def _foil_depth_kernel(diag, cols, count):
+    """(n, 3) mean of diag[:, cols[k, :count[k]]] per foil k, summed from 0.0 in column order."""
+    out = np.zeros((diag.shape[0], 3))
+    for i in range(diag.shape[0]):
+        for k in range(3):
+            acc = 0.0
+            for m in range(count[k]):
+                acc = acc + diag[i, cols[k, m]]
+            out[i, k] = acc / max(1, count[k])
+    return out
+
+
 class Batch:
     """State and dynamics of n craft: the MDP shared by every env class.
 
@@ -450,6 +464,10 @@ class Batch:
         self.weight = float(self.model.scal[P_MASS]) * G
         foil = self.model.foil_of_strip.astype(int)
         self._foil_strips = [np.flatnonzero(foil == k) + D_STRIP_H for k in range(3)]
+        self._foil_cols = np.full((3, max(c.size for c in self._foil_strips)), -1, dtype=np.int64)
+        for k, cols in enumerate(self._foil_strips):
+            self._foil_cols[k, :cols.size] = cols
+        self._foil_count = np.array([c.size for c in self._foil_strips], dtype=np.int64)
         self._trims: dict[float, tuple[TrimResult, float]] = {}
         self._fits: dict[tuple, Any] = {}
         self._acs = None
@@ -478,13 +496,7 @@ class Batch:
 
     def _foil_depth(self, diag: np.ndarray) -> np.ndarray:
         """(n, 3) mean strip submergence of each foil [m] (explicit sums: identical for any batch size)."""
-        out = np.zeros((diag.shape[0], 3))
-        for k, cols in enumerate(self._foil_strips):
-            acc = np.zeros(diag.shape[0])
-            for c in cols:
-                acc = acc + diag[:, c]
-            out[:, k] = acc / max(1, cols.size)
-        return out
+        return _foil_depth_kernel(np.ascontiguousarray(diag, dtype=float), self._foil_cols, self._foil_count)
 
     def trim_at(self, speed: float) -> tuple[TrimResult, float]:
         """Trim at ``speed`` [m/s] (cached) and the calm-water bow-height reading there [m]."""

@@ -64,6 +64,8 @@ from ..sea.core_view import MODE_COMPONENTS, SeaView
 from ..validation import check_range
 from .state import CoreState, layout, validate_command, validate_state
 
+_CPUS = os.cpu_count() or 1  # os.cpu_count() costs ~6 us per call
+
 __all__ = ["SEA_SAMPLINGS", "advance", "evaluate", "sea_bound", "step"]
 
 
@@ -224,10 +226,10 @@ def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, r
     if t_fin is None:
         t_fin = tt
         fin_xdot = fin_diag = np.empty((n, 0))
-    workers = min(os.cpu_count() or 1, n)
     if parallel is None:
         parallel = n >= 16
-    if not parallel or workers < 2:
+    workers = min(_CPUS, n) if parallel else 1
+    if workers < 2:
         _advance_serial(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final,
                         t_fin, fin_xdot, fin_diag)
         return
@@ -275,7 +277,10 @@ def _check_sea(sea: SeaView, n: int) -> None:
 
 
 def _times(t: float | np.ndarray, n: int) -> np.ndarray:
-    tt = np.array(np.broadcast_to(np.asarray(t, dtype=float), (n,)), dtype=float, order="C")
+    if isinstance(t, np.ndarray) and t.shape == (n,) and t.dtype == np.float64:
+        tt = t.copy()  # fast path (the env's per-row times): same values as the general one
+    else:
+        tt = np.array(np.broadcast_to(np.asarray(t, dtype=float), (n,)), dtype=float, order="C")
     if not np.isfinite(tt).all():
         raise ValueError(f"t must be finite, got {t!r}")
     return tt
