@@ -2,8 +2,10 @@
 
 One "physics step" is one RK4 step (4 derivative evaluations + the once-per-step flag update) of
 one craft, with the sea sampled at every foil strip, strut and (when it could touch) hull station
-at every stage. ``advance`` loops inside numba, so one Python call does many steps. Each row is
-timed ``--repeat`` times and the best is kept (the machine may be shared).
+at every stage (``--sea-sampling stage``, the core default) or once per step and held over the
+stages (``step``, the env's and ``simulate``'s default). ``advance`` loops inside numba, so one
+Python call does many steps. Each row is timed ``--repeat`` times and the best is kept (the
+machine may be shared).
 
 Rows: each sea x n = 1 (one craft per call) and n = 4096 (batched, split over the cores in
 threads). ``physics_steps_per_s`` counts craft-steps per wall second (n x steps / time); the CPU
@@ -11,7 +13,7 @@ time of this process is reported too, because the machine may be shared.
 
 Usage::
 
-    python benchmarks/bench_core.py [--json OUT.json] [--quick] [--dt 0.01] [--seconds 2]
+    python benchmarks/bench_core.py [--json OUT.json] [--quick] [--dt 0.01] [--seconds 2] [--sea-sampling stage,step]
 
 Targets on the 2-core reference machine: >= 150,000 steps/s for one craft, >= 600,000 batched.
 """
@@ -54,34 +56,35 @@ def _sea(kind: str, n: int, dt: float, t_end: float, speed: float):
     return sea.core_view(), "SpectralSea upper-4 Neumann, head sea, 200 components"
 
 
-def _time_rows(model, tr, kind, n, dt, seconds, quick, repeat):
+def _time_rows(model, tr, kind, n, dt, seconds, quick, repeat, sampling="stage"):
     speed = tr.speed
     # calibrate with a short run, then time ~``seconds`` of wall clock
     probe = 2000 if n == 1 else 2
     view, note = _sea(kind, n, dt, (probe + 10) * dt, speed)
     st = CoreState(np.repeat(tr.state.x, n, axis=0), np.repeat(tr.state.aux, n, axis=0))
     zb = sea_bound(view)
-    advance(model, st, tr.command, view, 0.0, dt, 2, zeta_bound=zb)  # compile / warm up
+    kw = {"sea_sampling": sampling} if sampling != "stage" else {}
+    advance(model, st, tr.command, view, 0.0, dt, 2, zeta_bound=zb, **kw)  # compile / warm up
     w0 = time.perf_counter()
-    advance(model, st, tr.command, view, 0.0, dt, probe, zeta_bound=zb)
+    advance(model, st, tr.command, view, 0.0, dt, probe, zeta_bound=zb, **kw)
     per = max((time.perf_counter() - w0) / probe, 1e-7)
     steps = int(max(2, min(200_000, seconds / per)))
     if quick:
         steps = max(2, steps // 10)
     view, note = _sea(kind, n, dt, (steps + 10) * dt, speed)
     zb = sea_bound(view)
-    advance(model, st, tr.command, view, 0.0, dt, 2, zeta_bound=zb)
+    advance(model, st, tr.command, view, 0.0, dt, 2, zeta_bound=zb, **kw)
     best_wall = best_cpu = float("inf")
     for _ in range(repeat):  # best of ``repeat``: the machine may be shared
         c0 = time.process_time()
         w0 = time.perf_counter()
-        out = advance(model, st, tr.command, view, 0.0, dt, steps, zeta_bound=zb)
+        out = advance(model, st, tr.command, view, 0.0, dt, steps, zeta_bound=zb, **kw)
         best_wall = min(best_wall, time.perf_counter() - w0)
         best_cpu = min(best_cpu, time.process_time() - c0)
         assert np.isfinite(out.x).all()
     wall, cpu = best_wall, best_cpu
-    return {"sea": kind, "n": n, "physics_steps_per_s": n * steps / wall, "cpu_steps_per_s": n * steps / cpu,
-            "steps": steps, "wall_s": wall, "cpu_s": cpu, "dt": dt, "note": note}
+    return {"sea": kind, "n": n, "sea_sampling": sampling, "physics_steps_per_s": n * steps / wall,
+            "cpu_steps_per_s": n * steps / cpu, "steps": steps, "wall_s": wall, "cpu_s": cpu, "dt": dt, "note": note}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -94,21 +97,24 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeat", type=int, default=3, help="timed repetitions per row (the best is kept)")
     ap.add_argument("--seas", default="calm,shaped_noise,spectral", help="comma-separated seas")
     ap.add_argument("--sizes", default="1,4096", help="comma-separated batch sizes")
+    ap.add_argument("--sea-sampling", default="stage", help="comma-separated core sea_sampling modes "
+                    "(stage, step; wave seas only: calm water has nothing to hold)")
     args = ap.parse_args(argv)
     model = build_model(ref70())
     tr = trim(model)
     rows = []
-    print(f"{'sea':<14}{'n':>6}{'steps/s (wall)':>18}{'steps/s (cpu)':>16}{'steps':>9}{'wall s':>9}")
+    print(f"{'sea':<14}{'sampling':>9}{'n':>6}{'steps/s (wall)':>18}{'steps/s (cpu)':>16}{'steps':>9}{'wall s':>9}")
     for kind in args.seas.split(","):
-        for n in (int(s) for s in args.sizes.split(",")):
-            try:
-                row = _time_rows(model, tr, kind, n, args.dt, args.seconds, args.quick, args.repeat)
-            except ImportError as exc:  # a sea generator not merged yet
-                row = {"sea": kind, "n": n, "physics_steps_per_s": float("nan"), "note": f"unavailable: {exc}"}
-            rows.append(row)
-            cpu = row.get("cpu_steps_per_s", float("nan"))
-            print(f"{kind:<14}{n:>6}{row['physics_steps_per_s']:>18,.0f}{cpu:>16,.0f}"
-                  f"{row.get('steps', 0):>9}{row.get('wall_s', float('nan')):>9.2f}", flush=True)
+        for sampling in args.sea_sampling.split(",") if kind != "calm" else ["stage"]:
+            for n in (int(s) for s in args.sizes.split(",")):
+                try:
+                    row = _time_rows(model, tr, kind, n, args.dt, args.seconds, args.quick, args.repeat, sampling)
+                except ImportError as exc:  # a sea generator not merged yet
+                    row = {"sea": kind, "n": n, "physics_steps_per_s": float("nan"), "note": f"unavailable: {exc}"}
+                rows.append(row)
+                cpu = row.get("cpu_steps_per_s", float("nan"))
+                print(f"{kind:<14}{sampling:>9}{n:>6}{row['physics_steps_per_s']:>18,.0f}{cpu:>16,.0f}"
+                      f"{row.get('steps', 0):>9}{row.get('wall_s', float('nan')):>9.2f}", flush=True)
     meta = {"python": sys.version.split()[0], "machine": platform.machine(), "cpus": os.cpu_count(),
             "load_avg_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else None}
     print(f"cpus {meta['cpus']}, load average {meta['load_avg_1min']}")
