@@ -148,9 +148,9 @@ class AcsParams:
     k_hdot: float = 0.0
     k_hi: float = 0.8
     k_a: float = 1.0
-    k_trough: float = 10.0
+    k_trough: float = 5.0
     trough_margin: float = 0.8
-    k_theta: float = 36.0
+    k_theta: float = 25.0
     k_q: float = 4.0
     k_thetai: float = 2.0
     k_qdot: float = 0.0
@@ -165,7 +165,7 @@ class AcsParams:
     k_ui: float = 0.1
     alloc: tuple[tuple[float, float], tuple[float, float]] = _ALLOC_REF70
     theta_c: float = 0.0
-    height_bias: float = -0.3
+    height_bias: float = -0.4
     sensor_x: float = 10.0
     sensor_y: float = 0.0
     sensor_z: float = 0.0
@@ -201,10 +201,12 @@ class AcsParams:
 # Gain sets. How they were chosen: see acs_params() and hydrofoil_env/control/design.py, which
 # recomputes the closed-loop poles on the linearised REF-70 (tests/control/test_design.py).
 _GAINS: dict[str, dict[str, float]] = {
-    "default": dict(omega_c=0.5, zeta_c=0.9, k_h=4.0, k_hdot=0.0, k_hi=0.8, k_a=1.0, k_trough=10.0,
-                    trough_margin=0.8, k_theta=36.0, k_q=4.0, k_thetai=2.0, k_qdot=0.0, accel_lp_hz=0.0),
-    "paper": dict(omega_c=0.5, zeta_c=0.9, k_h=4.0, k_hdot=0.0, k_hi=0.8, k_a=1.0, k_trough=10.0,
-                  trough_margin=0.8, k_theta=4.0, k_q=0.0, k_thetai=0.5, k_qdot=0.0, accel_lp_hz=0.0),
+    "default": dict(omega_c=0.5, zeta_c=0.9, k_h=4.0, k_hdot=0.0, k_hi=0.8, k_a=1.0, k_trough=5.0,
+                    trough_margin=0.8, k_theta=25.0, k_q=4.0, k_thetai=2.0, k_qdot=0.0, accel_lp_hz=0.0,
+                    height_bias=-0.4),
+    "paper": dict(omega_c=0.5, zeta_c=0.9, k_h=4.0, k_hdot=0.0, k_hi=0.8, k_a=1.0, k_trough=5.0,
+                  trough_margin=0.8, k_theta=4.0, k_q=0.0, k_thetai=0.5, k_qdot=0.0, accel_lp_hz=0.0,
+                  height_bias=-0.4),
 }
 
 
@@ -224,27 +226,46 @@ def acs_params(model_or_params: object = None, *, tuning: str = "default") -> Ac
     2. *Pole placement of the two loops* (on the decoupled models of step 1). Heave:
        ``s^3 + (d_h + k_hdot) s^2 + k_h s + k_hi`` with k_h = 4 1/s^2, k_hdot = 0, k_hi = 0.8:
        the foils' damping already over-damps heave (physics.md 1.3), so no rate term is needed.
-       Pitch: ``s^3 + (d_q + k_q) s^2 + k_theta s + k_thetai`` with k_theta = 36 1/s^2, k_q = 4 1/s,
-       k_thetai = 2 (poles -8.9, -3.9 and -0.06 1/s on the decoupled model: "well damped, stiff");
-       heave poles -4.1, -0.59, -0.33 1/s.
+       Pitch: ``s^3 + (d_q + k_q) s^2 + k_theta s + k_thetai`` with k_theta = 25 1/s^2, k_q = 4 1/s,
+       k_thetai = 2 (poles -10.6, -2.3 and -0.08 1/s on the decoupled model: well damped, with the
+       pitch bandwidth (2.3 rad/s = 0.36 Hz) inside the 0.3-0.5 Hz encounter band instead of above
+       it, so the pitch loop no longer fights every wave pitching moment with flap at the bow's
+       expense: 2026-12 retune, from k_theta = 36 (poles -8.9, -3.9, -0.06), which cost 10-12 % RMS
+       steering-station acceleration and put the pitch peak at 0.53 Hz; k_theta = 20 is equivalent
+       within 2 %, 64-100 is worse); heave poles -4.1, -0.59, -0.33 1/s.
        The ``paper`` tuning lowers the pitch bandwidth to k_theta = 4, k_q = 0, k_thetai = 0.5
        (poles -8.5, -0.23 +- 0.07j 1/s: the craft pitches with the longest waves, as the
-       paper's ship evidently did) and keeps everything else. The sampled-data closed-loop poles
+       paper's ship evidently did) and keeps everything else (including the height loop of
+       step 4). RMS pitch is then 0.70-0.73 deg (paper 1.04) at ~1.3 x the default's
+       acceleration; softer still (k_theta 2-3, k_thetai 0.2-0.3) does not raise it: the
+       remaining pitch is the craft's own foil-damped response, not the loop's. The sampled-data closed-loop poles
        of the full linearised craft are listed by ``design.closed_loop`` (see the report / tests).
     3. *Disturbance rejection and margins.* The CG-accelerometer feedback k_a cuts wave lift forces
        by 1 / (1 + k_a); the sampled-data closed loop (20 Hz, servo lag, ``design.closed_loop``)
        goes unstable at the 10 Hz Nyquist frequency for k_a ~ 1.8, so k_a = 1.0 keeps a gain
        margin of ~1.8 (5 dB).
-    4. *Platforming vs contouring.* The filter crossover omega_c = 0.5 rad/s (0.08 Hz), the trough
-       contouring (k_trough = 10 1/s^2 beyond 0.8 m) and the ride-height bias (-0.3 m) were chosen
-       by a trade-off study on the nonlinear model in the paper's sea (upper SS4, 150-600 s, seeds
-       1-3): higher crossovers or height gains (omega_c 0.8-2, k_h 8-16) contour the 0.3 Hz sea and
-       lose flight; stronger acceleration feedback (k_a 2-5 with a low-pass) or a stiffer pitch loop
-       (k_theta 64-100) platform harder and a forward foil ventilates in the deepest trough; with no
-       bias (or -0.15 m) the same happens. On REF-70 a ventilated foil does not re-wet while it
-       carries trim lift (see the report), so a single ventilation loses the run. The chosen point
-       is the lowest-acceleration design of that study that never ventilated a foil; the keel
-       still touches the highest crests a few times per 600 s (Hs 2.5 m against 4.2 m struts).
+    4. *Platforming vs contouring* (2026-12 retune, after the re-wetting fix of the craft,
+       ``HydroParams.rewet_alpha``). The trade-off study runs the nonlinear model in the paper's
+       sea (upper SS4 Neumann, 40 kn, head sea, shaped noise, 600 s, seeds 1-3, checked on 4-7).
+       Crossover: omega_c = 0.5 rad/s (0.08 Hz) stays. The encounter spectrum peaks at 0.29 Hz,
+       so the craft platforms through the whole sea and contours only the swell-length content;
+       omega_c = 0.7 / 1.0 rad/s contours more of the 0.3 Hz sea, costs 1-8 % acceleration, hardly
+       changes the hull contacts and loses flight on seeds 2 and 4 of 1-5. Height gain k_h = 4
+       (6: no better, loses seed 4) and k_a = 1 (1.3: 5 % less acceleration, but with
+       k_trough = 3 it loses seed 2) stay. Trough contouring is halved,
+       k_trough = 10 -> 5 1/s^2 beyond 0.8 m: with k_trough = 0-3 the forward foils broach in
+       the deepest trough of seed 4 and the run is lost (k_trough = 0 at -0.3/-0.35 m also loses
+       seeds 1 and 2; at -0.45 m and below it flies seeds 1-3 but the spectrum peak moves to
+       0.9-1.1 Hz), so it cannot be removed; 5 keeps the flight while the loop is linear
+       for every bow excursion below 0.8 m and the nonlinear term is half as strong. Ride height:
+       height_bias = -0.4 m (was -0.3 m): with the weaker trough term, -0.3/-0.35 m loses flight
+       on seeds 1, 2 or 4; -0.45/-0.5 m saves < 2 % acceleration and adds hull contacts. The
+       chosen point flies seeds 1-6 with RMS steering-station acceleration 3.7-3.9 ft/s^2
+       (paper 3.54), 2 sigma 0.23-0.24 g, spectrum peak 0.30-0.50 Hz, no broach; seed 7 loses
+       flight with the old and the new gains alike. The keel still touches the highest crests
+       4-15 times per 600 s (similar to the old gains): Hs 2.5 m crests against 2.3 - 0.4 m
+       keel clearance cannot be avoided by platforming, and contouring them (higher omega_c)
+       loses flight first.
     5. Roll (k_phi = 1.5, k_p = 0.2 against a differential-flap roll power of 9.1 1/s^2 per rad and
        roll damping 10.7 1/s), yaw rate (k_r = 1.5, k_ri = 1 against a rudder yaw power of
        4.1 1/s^2 per rad and yaw damping 2.9 1/s) and speed (k_u = 0.6, k_ui = 0.1 against
@@ -252,12 +273,13 @@ def acs_params(model_or_params: object = None, *, tuning: str = "default") -> Ac
        servo bandwidth.
 
     Resulting sampled-data closed-loop poles (``design.closed_loop``, 20 Hz, continuous
-    equivalents [1/s]), default tuning: heave -1.14 +- 0.62j; pitch/heave -5.7, -9.6, -15.0;
+    equivalents [1/s]), default tuning: heave -1.19 +- 0.57j; pitch/heave -2.36, -13.8 +- 5.4j;
     roll/rudder -11.4 +- 8.4j, -14.2, -18.8; sway/yaw -0.41, -0.91 +- 0.87j; speed and
-    integrators -0.06, -0.18, -0.24 +- 0.20j, -0.48 +- 0.23j (the open-loop craft has a lateral
-    divergence at +0.91 1/s). Paper tuning: the same except pitch -8.1 and a slower
-    height/pitch pair -0.15 +- 0.12j. Gain margins of the acceleration feedbacks: k_a and k_qdot
-    go unstable at 1.86 and 1.90 (a 10 Hz oscillation of the sampled loop).
+    integrators -0.09, -0.18, -0.24 +- 0.20j, -0.49 +- 0.23j (the open-loop craft has a lateral
+    divergence at +0.91 1/s). Paper tuning: heave -1.17 +- 0.82j, pitch -8.15, -25.5 and a slower
+    height/pitch pair -0.15 +- 0.11j, the rest as default (the ride-height bias and the trough
+    term do not enter the linearisation). Gain margins of the acceleration feedbacks: k_a and
+    k_qdot go unstable between 1.85 and 1.90 (a 10 Hz oscillation of the sampled loop).
 
     Args:
         model_or_params: A :class:`~hydrofoil_env.craft.params.CraftParams`, a
