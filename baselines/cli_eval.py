@@ -90,7 +90,8 @@ def _validate(args: argparse.Namespace) -> None:
     finite("wave-height-ft", args.wave_height_ft, 0.01, 60.0, "ft")
     finite("wave-length-ft", args.wave_length_ft, 3.0, 6000.0, "ft")
     finite("turn-rate-dps", args.turn_rate_dps, -25.0, 25.0, "deg/s")
-    finite("turn-start-s", args.turn_start_s, 0.0, args.duration_s, "s")
+    if args.turn_rate_dps is not None:
+        finite("turn-start-s", args.turn_start_s, 0.0, args.duration_s, "s")
     if args.seed < 0:
         raise ValueError(f"--seed must be >= 0, got {args.seed}")
     if args.sea_state is not None:

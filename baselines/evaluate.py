@@ -217,8 +217,15 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
     check_range("warmup", warmup, 0.0, duration, unit="s")
     if not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    steps = control_dt / dt
+    if abs(steps - round(steps)) > 1e-9:
+        raise ValueError(f"control_dt = {control_dt:g} s must be a whole number of physics steps dt = {dt:g} s")
     if turn_rate is not None:
         check_range("turn_rate", turn_rate, -0.5, 0.5, unit="rad/s")
+        check_range("turn_start", turn_start, 0.0, duration, hi_open=True, unit="s")
+        if sea == "shaped_noise":
+            raise ValueError("turn_rate needs sea 'spectral', 'regular' or 'calm': the shaped_noise sea is "
+                             "valid on a straight course at constant speed only (paper eq 16)")
     if sea == "regular":
         if wave_height is None or wave_length is None:
             raise ValueError("the regular sea needs wave_height and wave_length")

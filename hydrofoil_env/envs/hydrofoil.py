@@ -127,7 +127,7 @@ class HydrofoilEnv(gym.Env):
     | ``spectrum``          | str            | "neumann"  | "neumann", "pierson_moskowitz", "ittc", "jonswap" |
     | ``sea_state``         | int, str, pair | "upper-4"  | preset 0-8 or "upper-N"; (low, high): random   |
     | ``hs_m``              | float, pair    | None       | significant wave height [m] (not with sea_state) |
-    | ``wind_speed_kn``     | float, pair    | None       | Neumann / PM wind speed [kn] (not with sea_state) |
+    | ``wind_speed_kn``     | float, pair    | None       | Neumann wind speed selecting Hs [kn] (not with sea_state) |
     | ``wave_height_ft``    | float, pair    | 5.0        | regular sea: height trough to crest [ft]       |
     | ``wave_length_ft``    | float, pair    | 75.0       | regular sea: wave length [ft]                  |
     | ``heading_deg``       | float, pair    | 0.0        | wave heading [deg], 0 head sea, 180 following  |

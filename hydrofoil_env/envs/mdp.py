@@ -149,10 +149,10 @@ def _check_sea_state(v: object) -> object:
 
 _LIMITS = {
     "hs_m": (0.0, 14.0, "m"),
-    "wind_speed_kn": (0.0, 60.0, "kn"),
+    "wind_speed_kn": (0.0, 40.0, "kn"),  # Neumann Hs <= 13.3 m, inside the hs_m range
     "heading_deg": (-180.0, 180.0, "deg"),
     "speed_kn": (*SPEED_KN_RANGE, "kn"),
-    "wave_height_ft": (0.0, 30.0, "ft"),
+    "wave_height_ft": (0.01, 30.0, "ft"),
     "wave_length_ft": (10.0, 2000.0, "ft"),
 }
 

@@ -55,6 +55,7 @@ def random_sea_check(
         "band_hz": [band[0], band[1]],
     }
     if spectrum.hs == 0.0:
+        out["band_hz"] = [0.0, 0.0]
         out.update(psd_max_error_db=0.0, psd_bin_errors_db=[], w_vs_elevation_phase_deg=[],
                    u_vs_w_phase_deg=[])
         return out

@@ -34,6 +34,9 @@ _ALIASES = {"pm": "pierson_moskowitz", "bretschneider": "ittc", "ittc_bretschnei
 # Neumann closed forms (physics.md 3.2): m0 = (3 sqrt(pi) / 16) C1 (U^2 / (2 g^2))^(5/2).
 _NEUMANN_M0_PER_U5 = (3.0 * math.sqrt(math.pi) / 16.0) * NEUMANN_C1 * (1.0 / (2.0 * G**2)) ** 2.5
 
+NEUMANN_WIND_MAX = ((30.0 / 4.0) ** 2 / _NEUMANN_M0_PER_U5) ** 0.2
+"""Largest Neumann wind speed accepted [m/s]: its sea has Hs = 30 m (about 55 kn)."""
+
 
 def neumann_m0(wind_speed: float) -> float:
     """Closed-form zeroth moment of the Neumann variance spectrum [m^2] for wind speed [m/s]."""
@@ -82,8 +85,17 @@ class WaveSpectrum:
     def __post_init__(self) -> None:
         check_choice("spectrum", self.kind, SPECTRA)
         check_range("hs", self.hs, 0.0, 30.0, unit="m")
-        check_range("tp", self.tp, 0.5, 40.0, unit="s")
+        check_range("tp", self.tp, 0.1, 40.0, unit="s")
         check_range("gamma", self.gamma, 1.0, 10.0)
+        if self.kind == "neumann" and self.hs > 0.0:
+            # the Neumann density is defined by its wind: it must exist and agree with hs
+            if not math.isfinite(self.wind_speed):
+                object.__setattr__(self, "wind_speed", neumann_wind_for_hs(self.hs))
+            u = check_range("wind_speed", self.wind_speed, 0.0, 80.0, lo_open=True, unit="m/s")
+            hs_wind = 4.0 * math.sqrt(neumann_m0(u))
+            if abs(hs_wind - self.hs) > 1e-6 * self.hs:
+                raise ValueError(f"hs = {self.hs:g} m disagrees with the Neumann sea of wind_speed = {u:g} m/s "
+                                 f"(Hs {hs_wind:g} m); give one of them")
 
     @property
     def omega_peak(self) -> float:
@@ -173,7 +185,7 @@ def make_spectrum(
     if (hs is None) == (wind_speed is None):
         raise ValueError("give exactly one of hs or wind_speed")
     if wind_speed is not None:
-        wind_speed = check_range("wind_speed", wind_speed, 0.0, 80.0, unit="m/s")
+        wind_speed = check_range("wind_speed", wind_speed, 0.0, NEUMANN_WIND_MAX, unit="m/s (Neumann Hs <= 30 m)")
         hs = 4.0 * math.sqrt(neumann_m0(wind_speed))
         tp_default = 2.0 * math.pi / neumann_peak_omega(wind_speed) if wind_speed > 0 else 1.0
     else:

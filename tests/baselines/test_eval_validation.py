@@ -1,0 +1,19 @@
+import pytest
+
+from baselines.evaluate import evaluate
+
+
+def test_shaped_noise_turn_is_refused():
+    with pytest.raises(ValueError, match="shaped_noise"):
+        evaluate(sea="shaped_noise", duration=20.0, turn_rate=0.05)
+
+
+@pytest.mark.parametrize("turn_start", [30.0, float("nan")])
+def test_turn_start_outside_the_run_names_it(turn_start):
+    with pytest.raises(ValueError, match="turn_start"):
+        evaluate(sea="calm", duration=20.0, warmup=0.0, turn_rate=0.05, turn_start=turn_start)
+
+
+def test_control_period_must_be_whole_physics_steps():
+    with pytest.raises(ValueError, match="control_dt"):
+        evaluate(sea="calm", duration=10.0, dt=0.03, control_dt=0.05)
