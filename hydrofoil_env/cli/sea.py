@@ -69,6 +69,10 @@ def _validate(args: argparse.Namespace) -> None:
         raise ValueError(f"--heading-deg must be in [-360, 360] deg, got {args.heading_deg}")
     if not (math.isfinite(args.depth_m) and 0 <= args.depth_m <= 50):
         raise ValueError(f"--depth-m must be in [0, 50] m, got {args.depth_m}")
+    if args.seed < 0:
+        raise ValueError(f"--seed must be >= 0, got {args.seed}")
+    if args.wind_speed_kn is not None and not (math.isfinite(args.wind_speed_kn) and 0 <= args.wind_speed_kn <= 55):
+        raise ValueError(f"--wind-speed-kn must be in [0, 55] kn (Neumann Hs <= 30 m), got {args.wind_speed_kn}")
 
 
 def _first_craft(series: dict[str, np.ndarray], duration: float, dt: float) -> dict[str, np.ndarray]:

@@ -51,6 +51,8 @@ def test_sea_cli_regular_reports_encounter_frequency(tmp_path):
         (["--depth-m", "-1"], "--depth-m"),
         (["--sea-state", "12"], "sea_state"),
         (["--generator", "nope"], "generator"),
+        (["--seed", "-1"], "--seed"),
+        (["--wind-speed-kn", "-3"], "--wind-speed-kn"),
     ],
 )
 def test_sea_cli_bad_input_names_the_parameter(argv, word, capsys):
