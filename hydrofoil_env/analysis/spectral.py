@@ -13,6 +13,12 @@ import numpy as np
 from scipy import signal
 
 
+def _segment_samples(n: int, dt: float, segment_s: float | None) -> int:
+    """Welch segment length [samples]: ``segment_s`` or 1/8 of the record, within [16, min(n, 2^16)]."""
+    nper = n // 8 if segment_s is None else int(round(segment_s / dt))
+    return int(max(16, min(nper, n, 1 << 16)))
+
+
 def welch_psd(x: np.ndarray, dt: float, *, segment_s: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """One-sided Welch PSD.
 
@@ -25,8 +31,7 @@ def welch_psd(x: np.ndarray, dt: float, *, segment_s: float | None = None) -> tu
         f_hz (F,) [Hz] and psd (F,) [unit^2/Hz] (Hann window, 50 % overlap, linear detrend).
     """
     x = np.asarray(x, dtype=float)
-    nper = x.size // 8 if segment_s is None else int(round(segment_s / dt))
-    nper = int(max(16, min(nper, x.size, 1 << 16)))
+    nper = _segment_samples(x.size, dt, segment_s)
     f, p = signal.welch(x, fs=1.0 / dt, window="hann", nperseg=nper, detrend="linear")
     return f, p
 
@@ -37,8 +42,7 @@ def cross_spectrum(x: np.ndarray, y: np.ndarray, dt: float, *, segment_s: float 
     ``angle(P_xy) > 0`` means y leads x (scipy convention: P_xy = conj(X) Y).
     """
     x = np.asarray(x, dtype=float)
-    nper = x.size // 8 if segment_s is None else int(round(segment_s / dt))
-    nper = int(max(16, min(nper, x.size, 1 << 16)))
+    nper = _segment_samples(x.size, dt, segment_s)
     return signal.csd(x, y, fs=1.0 / dt, window="hann", nperseg=nper, detrend="linear")
 
 
