@@ -25,8 +25,7 @@ from ..craft.layout import D_SENS, N_SENS
 from ..craft.model import CraftModel
 from ..sea.core_view import calm_view
 from ..sim.core import evaluate
-from ..sim.state import CoreState
-from ..sim.trim import TrimResult, linearise
+from ..sim.trim import TrimResult, jacobians, rigid_body_eigenvalues
 from .acs import K_AZF, K_H, K_HDOT, K_IH, K_INIT, K_IR, K_ITH, K_IU, K_QDF, NS_ACS, AcsParams, acs_command, acs_reset
 
 __all__ = ["ClosedLoop", "closed_loop", "sensor_jacobians"]
@@ -43,27 +42,8 @@ def sensor_jacobians(model: CraftModel, tr: TrimResult, *, step: float = 1e-6) -
     Returns:
         C (11, NX) and D (11, 5).
     """
-    sea = calm_view(1)
-    x0 = tr.state.x[0]
-    nx = x0.size
-    c_mat = np.zeros((N_SENS, nx))
-    for j in range(nx):
-        h = step * (tr.speed if j in (6, 7, 8) else 1.0)
-        xp, xm = x0.copy(), x0.copy()
-        xp[j] += h
-        xm[j] -= h
-        _, dp = evaluate(model, CoreState(xp[None], tr.state.aux), tr.command, sea)
-        _, dm = evaluate(model, CoreState(xm[None], tr.state.aux), tr.command, sea)
-        c_mat[:, j] = (dp[0, D_SENS:D_SENS + N_SENS] - dm[0, D_SENS:D_SENS + N_SENS]) / (2 * h)
-    d_mat = np.zeros((N_SENS, 5))
-    for j in range(5):
-        up, um = tr.command.copy(), tr.command.copy()
-        up[j] += step
-        um[j] -= step
-        _, dp = evaluate(model, tr.state, up, sea)
-        _, dm = evaluate(model, tr.state, um, sea)
-        d_mat[:, j] = (dp[0, D_SENS:D_SENS + N_SENS] - dm[0, D_SENS:D_SENS + N_SENS]) / (2 * step)
-    return c_mat, d_mat
+    _, _, gx, gu = jacobians(model, tr, rel_step=step)
+    return gx[D_SENS:D_SENS + N_SENS], gu[D_SENS:D_SENS + N_SENS]
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)
@@ -111,8 +91,9 @@ def closed_loop(model: CraftModel, tr: TrimResult, p: AcsParams, *, dt: float = 
     Returns:
         The :class:`ClosedLoop`.
     """
-    a_full, b_full, eig_ol = linearise(model, tr)
-    c_full, d_full = sensor_jacobians(model, tr)
+    a_full, b_full, gx, gu = jacobians(model, tr)
+    eig_ol = rigid_body_eigenvalues(a_full)
+    c_full, d_full = gx[D_SENS:D_SENS + N_SENS], gu[D_SENS:D_SENS + N_SENS]
     a = a_full[np.ix_(_PLANT, _PLANT)]
     b = b_full[_PLANT]
     c = c_full[:, _PLANT]

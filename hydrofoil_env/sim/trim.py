@@ -37,7 +37,7 @@ from ..validation import check_choice, check_range
 from .core import evaluate
 from .state import CoreState, layout
 
-__all__ = ["TrimResult", "level_state", "linearise", "trim"]
+__all__ = ["TrimResult", "jacobians", "level_state", "linearise", "rigid_body_eigenvalues", "trim"]
 
 _LO = np.array([-1.0, -1.0, -1.0, -1.0, 0.0])
 _HI = np.array([1.0, 1.0, 1.0, 1.0, 1.0])
@@ -203,6 +203,51 @@ def trim(model: CraftModel, *, speed: float | None = None, depth: float | None =
                       foil_depths=depths)
 
 
+def jacobians(model: CraftModel, tr: TrimResult, *, rel_step: float = 1e-6
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Central finite differences of the core's derivative and diagnostics at a trim point (calm water).
+
+    One pass of perturbed evaluations serves both the dynamics (A, B) and every diagnostic channel
+    (sensors, forces), so a caller that needs both never evaluates twice.
+
+    Args:
+        model: The craft model.
+        tr: The trim point.
+        rel_step: Perturbation size (scaled by 1 for angles/rates, by the speed for velocities).
+
+    Returns:
+        A (NX, NX), B (NX, 5), dDiag/dx (ND, NX), dDiag/du (ND, 5).
+    """
+    sea = calm_view(1)
+    x0 = tr.state.x[0]
+    nx = x0.size
+    nd = layout(model).n_diag
+    a_mat = np.zeros((nx, nx))
+    gx = np.zeros((nd, nx))
+    for j in range(nx):
+        hstep = rel_step * (tr.speed if j in (6, 7, 8) else 1.0)
+        xp = x0.copy()
+        xm = x0.copy()
+        xp[j] += hstep
+        xm[j] -= hstep
+        fp, dp = evaluate(model, CoreState(xp[None], tr.state.aux), tr.command, sea)
+        fm, dm = evaluate(model, CoreState(xm[None], tr.state.aux), tr.command, sea)
+        a_mat[:, j] = (fp[0] - fm[0]) / (2 * hstep)
+        gx[:, j] = (dp[0] - dm[0]) / (2 * hstep)
+    b_mat = np.zeros((nx, 5))
+    gu = np.zeros((nd, 5))
+    for j in range(5):
+        up = np.clip(tr.command + rel_step * np.eye(5)[j], [-1, -1, -1, -1, 0], [1, 1, 1, 1, 1])
+        um = np.clip(tr.command - rel_step * np.eye(5)[j], [-1, -1, -1, -1, 0], [1, 1, 1, 1, 1])
+        if up[j] == um[j]:
+            continue
+        fp, dp = evaluate(model, tr.state, up, sea)
+        fm, dm = evaluate(model, tr.state, um, sea)
+        b_mat[:, j] = (fp[0] - fm[0]) / (up[j] - um[j])
+        gu[:, j] = (dp[0] - dm[0]) / (up[j] - um[j])
+    return a_mat, b_mat, gx, gu
+
+
 def linearise(model: CraftModel, tr: TrimResult, *, rel_step: float = 1e-6):
     """Finite-difference Jacobians of the core's derivative at a trim point (calm water).
 
@@ -215,28 +260,11 @@ def linearise(model: CraftModel, tr: TrimResult, *, rel_step: float = 1e-6):
         (A (NX, NX), B (NX, 5), eigenvalues of the rigid-body block over
         [z, phi, theta, u, v, w, p, q, r] with the actuators frozen).
     """
-    sea = calm_view(1)
-    x0 = tr.state.x[0]
-    nx = x0.size
-    a_mat = np.zeros((nx, nx))
-    for j in range(nx):
-        hstep = rel_step * (tr.speed if j in (6, 7, 8) else 1.0)
-        xp = x0.copy()
-        xm = x0.copy()
-        xp[j] += hstep
-        xm[j] -= hstep
-        fp, _ = evaluate(model, CoreState(xp[None], tr.state.aux), tr.command, sea)
-        fm, _ = evaluate(model, CoreState(xm[None], tr.state.aux), tr.command, sea)
-        a_mat[:, j] = (fp[0] - fm[0]) / (2 * hstep)
-    b_mat = np.zeros((nx, 5))
-    for j in range(5):
-        up = tr.command.copy()
-        um = tr.command.copy()
-        up[j] += rel_step
-        um[j] -= rel_step
-        fp, _ = evaluate(model, tr.state, np.clip(up, [-1, -1, -1, -1, 0], [1, 1, 1, 1, 1]), sea)
-        fm, _ = evaluate(model, tr.state, np.clip(um, [-1, -1, -1, -1, 0], [1, 1, 1, 1, 1]), sea)
-        b_mat[:, j] = (fp[0] - fm[0]) / (up[j] - um[j]) if up[j] != um[j] else 0.0
+    a_mat, b_mat, _, _ = jacobians(model, tr, rel_step=rel_step)
+    return a_mat, b_mat, rigid_body_eigenvalues(a_mat)
+
+
+def rigid_body_eigenvalues(a_mat: np.ndarray) -> np.ndarray:
+    """Eigenvalues of the rigid-body block [z, phi, theta, u, v, w, p, q, r] of A [1/s]."""
     idx = [2, 3, 4, 6, 7, 8, 9, 10, 11]
-    eig = np.linalg.eigvals(a_mat[np.ix_(idx, idx)])
-    return a_mat, b_mat, eig
+    return np.linalg.eigvals(a_mat[np.ix_(idx, idx)])
