@@ -7,7 +7,11 @@ Examples::
     hydrofoil-eval --controller none --sea-state 3 4 upper-4 --heading-deg 0 90 180
     hydrofoil-eval --sea regular --wave-height-ft 5 --wave-length-ft 75 --turn-rate-dps 3 --duration-s 150
 
-Lists given to ``--sea-state``, ``--heading-deg`` and ``--speed-kn`` run as a grid (progress bar).
+Lists given to ``--sea-state``, ``--heading-deg`` and ``--speed-kn`` run as a grid (progress bar),
+one task per cell on ``--workers N`` processes (default all CPUs) or on Ray (``--backend ray``,
+``--ray-address`` for an existing cluster; :mod:`baselines.sweep`). Each cell carries ``--seed``,
+so the JSON is the same serially and in parallel. A cell that fails is reported on stderr and in
+the JSON's ``failures`` (with its parameters) and the exit code is 1; the other cells still run.
 The ACS runs at 20 Hz (``--control-dt-s 0.05``), the environment's default agent rate.
 """
 
@@ -29,8 +33,9 @@ from hydrofoil_env.sea.sea_states import sea_state_names
 from hydrofoil_env.sea.spectra import SPECTRA
 
 from .evaluate import METRIC_KEYS, EvalResult, evaluate
+from .sweep import CellFailure, add_sweep_args, format_failures, run_cells, validate_sweep_args
 
-__all__ = ["build_parser", "main", "run_grid", "table"]
+__all__ = ["build_parser", "evaluate_cell", "evaluate_cell_metrics", "main", "run_grid", "table"]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -69,6 +74,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", default=None, help="write {\"runs\": [...]} here")
     p.add_argument("--plots", default=None, help="write time-history and spectrum PNGs (Figs 2-7) into this folder")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_sweep_args(p)
     return p
 
 
@@ -127,25 +133,34 @@ def _grid(args: argparse.Namespace) -> list[dict[str, Any]]:
     return out
 
 
-def run_grid(grids: list[dict[str, Any]], *, progress: bool = True) -> list[EvalResult]:
-    """Evaluate every run of a grid (keyword dicts of :func:`baselines.evaluate.evaluate`)."""
-    it = grids
-    bar = None
-    if progress and len(grids) > 1:
-        try:
-            from tqdm import tqdm
+def evaluate_cell(kw: dict[str, Any]) -> EvalResult:
+    """One grid cell: :func:`~baselines.evaluate.evaluate` with the cell's keywords (a sweep task)."""
+    return evaluate(**kw)
 
-            bar = tqdm(total=len(grids), desc="hydrofoil-eval", unit="run", file=sys.stderr)
-        except ImportError:  # pragma: no cover
-            bar = None
-    results = []
-    for kw in it:
-        results.append(evaluate(**kw))
-        if bar is not None:
-            bar.update(1)
-    if bar is not None:
-        bar.close()
-    return results
+
+def evaluate_cell_metrics(kw: dict[str, Any]) -> dict[str, Any]:
+    """One grid cell's metrics only (no trajectory to ship back from a worker)."""
+    return evaluate(**kw).metrics
+
+
+def run_grid(grids: list[dict[str, Any]], *, progress: bool = True, workers: int | None = 1, backend: str = "local",
+             ray_address: str | None = None, metrics_only: bool = False) -> list[EvalResult | dict | CellFailure]:
+    """Evaluate every run of a grid (keyword dicts of :func:`baselines.evaluate.evaluate`), in the grid's order.
+
+    Args:
+        grids: One keyword dict per cell.
+        progress: Progress bar across cells.
+        workers: Parallel workers (1 = serial here; None = all CPUs); see :func:`baselines.sweep.run_cells`.
+        backend: ``"local"`` or ``"ray"``.
+        ray_address: Existing Ray cluster (``ray`` backend).
+        metrics_only: Return each cell's metrics dict instead of the :class:`EvalResult`.
+
+    Returns:
+        Per cell an :class:`EvalResult` (or its metrics), or a :class:`~baselines.sweep.CellFailure`.
+    """
+    fn = evaluate_cell_metrics if metrics_only else evaluate_cell
+    return run_cells(fn, grids, workers=workers, backend=backend, ray_address=ray_address, progress=progress,
+                     desc="hydrofoil-eval")
 
 
 _TABLE_COLS = (
@@ -189,39 +204,47 @@ def _jsonable(obj: Any) -> Any:
     return obj
 
 
-def write_json(path: str, runs: list[dict[str, Any]]) -> None:
-    """Write ``{"runs": [...]}``."""
+def write_json(path: str, runs: list[dict[str, Any]], *, failures: list[dict[str, Any]] | None = None) -> None:
+    """Write ``{"runs": [...]}`` (and ``"failures": [...]`` when some cells failed)."""
     missing = [k for k in METRIC_KEYS if any(k not in r for r in runs)]
     if missing:
         raise RuntimeError(f"runs miss the keys {missing}")
+    doc: dict[str, Any] = {"runs": _jsonable(runs)}
+    if failures:
+        doc["failures"] = _jsonable(failures)
     with open(path, "w") as fh:
-        json.dump({"runs": _jsonable(runs)}, fh, indent=2)
+        json.dump(doc, fh, indent=2)
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Console entry point."""
+    """Console entry point (0: every cell ran; 1: some cells failed, reported on stderr)."""
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         _validate(args)
+        validate_sweep_args(args)
         grids = _grid(args)
-        results = run_grid(grids, progress=not args.no_progress)
     except ValueError as exc:
         parser.error(str(exc))
-    except NotImplementedError as exc:
-        print(f"hydrofoil-eval: {exc}", file=sys.stderr)
-        return 2
-    runs = [r.metrics for r in results]
-    print(table(runs))
+    results = run_grid(grids, progress=not args.no_progress, workers=args.workers, backend=args.backend,
+                       ray_address=args.ray_address, metrics_only=not args.plots)
+    ok = [r for r in results if not isinstance(r, CellFailure)]
+    bad = [r for r in results if isinstance(r, CellFailure)]
+    runs = [r if isinstance(r, dict) else r.metrics for r in ok]
+    if runs:
+        print(table(runs))
+    if bad:
+        print(f"hydrofoil-eval: {format_failures(results)}", file=sys.stderr)
     if args.json:
-        write_json(args.json, runs)
+        write_json(args.json, runs, failures=[f.as_dict() for f in bad])
     if args.plots:
         from .plots import plot_run
 
         os.makedirs(args.plots, exist_ok=True)
         for i, r in enumerate(results):
-            plot_run(r, args.plots, tag="" if len(results) == 1 else f"_{i:02d}")
-    return 0
+            if not isinstance(r, CellFailure):
+                plot_run(r, args.plots, tag="" if len(results) == 1 else f"_{i:02d}")
+    return 1 if bad else 0
 
 
 if __name__ == "__main__":
