@@ -4,6 +4,12 @@ Example::
 
     hydrofoil-superpose --controller acs --sea-state upper-4 --heading-deg 0 --speed-kn 40 --seed 1 \
         --json OUT.json --plots DIR
+    hydrofoil-superpose --sea-state 3 upper-4 --heading-deg 0 45 --seed 1 2 --workers 2 --json GRID.json
+
+Lists given to ``--sea-state``, ``--heading-deg``, ``--speed-kn`` and ``--seed`` run as a grid, one
+task per case on ``--workers N`` processes or on Ray (``--backend ray``, ``--ray-address``;
+:mod:`baselines.sweep`); a grid's JSON is ``{"cases": [DOC, ...]}`` in the grid's order (plus
+``"failures"`` for cases that raised, exit code 1) and its PNGs go to ``--plots/case_NN``.
 
 Steps. (1) The random-sea run goes through :func:`baselines.evaluate.evaluate`, so it is the same
 flight as ``hydrofoil-eval`` (shaped-noise sea by default, ACS at 20 Hz, 10 s warm-up). (2) The
@@ -22,6 +28,7 @@ display units (ft/s^2, deg, ft).
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 import os
@@ -44,8 +51,9 @@ from hydrofoil_env.validation import check_choice, check_range
 
 from .acs_policy import AcsPolicy
 from .evaluate import evaluate, load_controller
+from .sweep import CellFailure, add_sweep_args, format_failures, run_cells_from_args
 
-__all__ = ["FIGURES", "build_parser", "main", "plot_superposition", "superpose", "table"]
+__all__ = ["FIGURES", "build_parser", "main", "plot_superposition", "superpose", "superpose_cell", "table"]
 
 FIGURES = {"az_aft": "fig8_aft_accel", "az_fwd": "fig9_fwd_accel", "pitch": "fig10_pitch",
            "az_steering": "superpose_steering_accel", "heave": "superpose_heave", "roll": "superpose_roll"}
@@ -355,11 +363,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--acs-tuning", default="default", choices=list(TUNINGS), help="ACS gain set")
     p.add_argument("--sea", default="shaped_noise", choices=["shaped_noise", "spectral"], help="random sea")
     p.add_argument("--spectrum", default="neumann", help="wave spectrum")
-    p.add_argument("--sea-state", default="upper-4", help=f"preset: {', '.join(sea_state_names())}")
+    p.add_argument("--sea-state", nargs="+", default=["upper-4"], help=f"preset(s): {', '.join(sea_state_names())}")
     p.add_argument("--hs-m", type=float, default=None, help="significant wave height [m] (instead of --sea-state)")
-    p.add_argument("--heading-deg", type=float, default=0.0, help="wave heading, 0 = head sea (|.| <= 90)")
-    p.add_argument("--speed-kn", type=float, default=40.0, help="speed [kn]")
-    p.add_argument("--seed", type=int, default=1, help="random seed")
+    p.add_argument("--heading-deg", type=float, nargs="+", default=[0.0],
+                   help="wave heading(s), 0 = head sea (|.| <= 90)")
+    p.add_argument("--speed-kn", type=float, nargs="+", default=[40.0], help="speed(s) [kn]")
+    p.add_argument("--seed", type=int, nargs="+", default=[1], help="random seed(s)")
     p.add_argument("--duration-s", type=float, default=600.0, help="random-sea record length [s]")
     p.add_argument("--warmup-s", type=float, default=10.0, help="excluded start of the random record [s]")
     p.add_argument("--frequencies-hz", type=float, nargs="+", default=None,
@@ -381,20 +390,34 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", default=None, help="write the results here")
     p.add_argument("--plots", default=None, help="write the PNGs (Figs 8-10 style) into this folder")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_sweep_args(p)
     return p
 
 
+def superpose_cell(kw: dict[str, Any]) -> dict[str, Any]:
+    """One grid case: :func:`superpose` with the case's keywords (a sweep task).
+
+    ``kw["full"]`` (default True) keeps the analysis objects for the plots; False returns the
+    JSON document only (``{"json": doc}``), which is all a worker needs to send back.
+    """
+    kw = dict(kw)
+    full = kw.pop("full", True)
+    res = superpose(**kw)
+    return res if full else {"json": res["json"]}
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Console entry point."""
+    """Console entry point (0: every case ran; 1: some cases of a grid failed, reported on stderr)."""
     p = build_parser()
     a = p.parse_args(argv)
-    checks = [
-        ("--speed-kn", a.speed_kn, 10.0, 58.0), ("--heading-deg", a.heading_deg, -90.0, 90.0),
+    checks = [("--speed-kn", v, 10.0, 58.0) for v in a.speed_kn]
+    checks += [("--heading-deg", v, -90.0, 90.0) for v in a.heading_deg]
+    checks += [("--seed", v, 0, 2**63) for v in a.seed]
+    checks += [
         ("--duration-s", a.duration_s, 4.0 * a.segment_s if math.isfinite(a.segment_s) else 60.0, 1e5),
         ("--segment-s", a.segment_s, 5.0, 1e4), ("--wave-height-ft", a.wave_height_ft, 0.01, 20.0),
         ("--max-steepness", a.max_steepness, 1e-4, 1.0 / 7.0), ("--band-octaves", a.band_octaves, 0.0, 2.0),
-        ("--coherence-threshold", a.coherence_threshold, 0.0, 1.0), ("--seed", a.seed, 0, 2**63),
-        ("--refine-peaks", a.refine_peaks, 0, 10),
+        ("--coherence-threshold", a.coherence_threshold, 0.0, 1.0), ("--refine-peaks", a.refine_peaks, 0, 10),
     ]
     for name, v, lo, hi in checks:
         if not (math.isfinite(v) and lo <= v <= hi):
@@ -421,30 +444,52 @@ def main(argv: list[str] | None = None) -> int:
         gains[name] = v
     if gains and a.controller != "acs":
         p.error("--acs-gain needs --controller acs")
-    sea_state = None if a.hs_m is not None else a.sea_state
-    if sea_state is not None and sea_state not in sea_state_names():
-        p.error(f"--sea-state must be one of {', '.join(sea_state_names())}, got {sea_state!r}")
+    states: list[str | None] = [None] if a.hs_m is not None else list(a.sea_state)
+    for s in states:
+        if s is not None and s not in sea_state_names():
+            p.error(f"--sea-state must be one of {', '.join(sea_state_names())}, got {s!r}")
+    cells = [dict(controller=a.controller, acs_tuning=a.acs_tuning, sea=a.sea, spectrum=a.spectrum, sea_state=ss,
+                  hs=a.hs_m, heading=hd * DEG, speed=kn * KNOT, seed=seed, duration=a.duration_s, warmup=a.warmup_s,
+                  f_hz=None if a.frequencies_hz is None else np.asarray(a.frequencies_hz),
+                  max_amplitude=0.5 * a.wave_height_ft * FOOT, max_steepness=a.max_steepness,
+                  linearity_ratio=None if a.no_linearity_check else 0.5, segment_s=a.segment_s,
+                  band_octaves=a.band_octaves, coherence_threshold=a.coherence_threshold, wave_psd=a.wave_psd,
+                  settle_s=a.settle_s, refine_peaks=a.refine_peaks, acs_gains=gains or None, full=bool(a.plots))
+             for ss, hd, kn, seed in itertools.product(states, a.heading_deg, a.speed_kn, a.seed)]
+    single = len(cells) == 1
+    if single:
+        cells[0]["progress"] = not a.no_progress
     try:
-        res = superpose(a.controller, acs_tuning=a.acs_tuning, sea=a.sea, spectrum=a.spectrum, sea_state=sea_state,
-                        hs=a.hs_m, heading=a.heading_deg * DEG, speed=a.speed_kn * KNOT, seed=a.seed,
-                        duration=a.duration_s, warmup=a.warmup_s,
-                        f_hz=None if a.frequencies_hz is None else np.asarray(a.frequencies_hz),
-                        max_amplitude=0.5 * a.wave_height_ft * FOOT, max_steepness=a.max_steepness,
-                        linearity_ratio=None if a.no_linearity_check else 0.5, segment_s=a.segment_s,
-                        band_octaves=a.band_octaves, coherence_threshold=a.coherence_threshold,
-                        wave_psd=a.wave_psd, settle_s=a.settle_s, refine_peaks=a.refine_peaks, acs_gains=gains or None,
-                        progress=not a.no_progress)
+        results = run_cells_from_args(a, superpose_cell, cells, progress=not a.no_progress and not single,
+                                      desc="hydrofoil-superpose")
     except ValueError as exc:
         p.error(str(exc))
-    doc = res["json"]
+    if single and isinstance(results[0], CellFailure) and results[0].error_type == "ValueError":
+        p.error(results[0].message)  # a single case: its bad argument is a usage error, as before
+    bad = [r for r in results if isinstance(r, CellFailure)]
+    docs = [None if isinstance(r, CellFailure) else r["json"] for r in results]
+    for i, doc in enumerate(docs):
+        if doc is None:
+            continue
+        if not single:
+            m = doc["meta"]
+            print(f"\n## case {i}: {m['sea_state']}, heading {m['heading_deg']:g} deg, {m['speed_kn']:g} kn, "
+                  f"seed {m['seed']}")
+        print(table(doc))
+    if bad:
+        print(f"hydrofoil-superpose: {format_failures(results)}", file=sys.stderr)
     if a.json:
+        out: dict[str, Any] = docs[0] if single and not bad else {"cases": [d for d in docs if d is not None]}
+        if bad:
+            out["failures"] = _jsonable([f.as_dict() for f in bad])
         with open(a.json, "w") as fh:
-            json.dump(doc, fh, indent=2)
-    print(table(doc))
+            json.dump(out, fh, indent=2)
     if a.plots:
-        for path in plot_superposition(res, a.plots):
-            print(f"wrote {path}", file=sys.stderr)
-    return 0
+        for i, r in enumerate(results):
+            if not isinstance(r, CellFailure):
+                for path in plot_superposition(r, a.plots if single else os.path.join(a.plots, f"case_{i:02d}")):
+                    print(f"wrote {path}", file=sys.stderr)
+    return 1 if bad else 0
 
 
 if __name__ == "__main__":
