@@ -143,6 +143,13 @@ def evaluate_cell_metrics(kw: dict[str, Any]) -> dict[str, Any]:
     return evaluate(**kw).metrics
 
 
+def cell_label(kw: dict[str, Any]) -> str:
+    """A grid cell's parameters in the CLI's units (for failure reports)."""
+    parts = [f"sea_state={kw.get('sea_state')}", f"heading_deg={kw['heading'] / DEG:g}",
+             f"speed_kn={kw['speed'] / KNOT:g}", f"seed={kw['seed']}", f"controller={kw['controller']}"]
+    return "(" + ", ".join(parts) + ")"
+
+
 def run_grid(grids: list[dict[str, Any]], *, progress: bool = True, workers: int | None = 1, backend: str = "local",
              ray_address: str | None = None, metrics_only: bool = False) -> list[EvalResult | dict | CellFailure]:
     """Evaluate every run of a grid (keyword dicts of :func:`baselines.evaluate.evaluate`), in the grid's order.
@@ -234,9 +241,9 @@ def main(argv: list[str] | None = None) -> int:
     if runs:
         print(table(runs))
     if bad:
-        print(f"hydrofoil-eval: {format_failures(results)}", file=sys.stderr)
+        print(f"hydrofoil-eval: {format_failures(results, cell_label)}", file=sys.stderr)
     if args.json:
-        write_json(args.json, runs, failures=[f.as_dict() for f in bad])
+        write_json(args.json, runs, failures=[f.as_dict(cell_label) for f in bad])
     if args.plots:
         from .plots import plot_run
 

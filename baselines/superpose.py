@@ -50,6 +50,7 @@ from hydrofoil_env.sim.trim import trim
 from hydrofoil_env.validation import check_choice, check_range
 
 from .acs_policy import AcsPolicy
+from .cli_eval import cell_label
 from .evaluate import evaluate, load_controller
 from .sweep import CellFailure, add_sweep_args, format_failures, run_cells_from_args
 
@@ -477,11 +478,11 @@ def main(argv: list[str] | None = None) -> int:
                   f"seed {m['seed']}")
         print(table(doc))
     if bad:
-        print(f"hydrofoil-superpose: {format_failures(results)}", file=sys.stderr)
+        print(f"hydrofoil-superpose: {format_failures(results, cell_label)}", file=sys.stderr)
     if a.json:
         out: dict[str, Any] = docs[0] if single and not bad else {"cases": [d for d in docs if d is not None]}
         if bad:
-            out["failures"] = _jsonable([f.as_dict() for f in bad])
+            out["failures"] = _jsonable([f.as_dict(cell_label) for f in bad])
         with open(a.json, "w") as fh:
             json.dump(out, fh, indent=2)
     if a.plots:

@@ -70,19 +70,23 @@ class CellFailure:
     message: str
     traceback: str = ""
 
-    def describe(self) -> str:
-        """One line: index, parameters, exception type and message."""
-        return f"cell {self.index} {_short(self.cell)} failed: {self.error_type}: {self.message}"
+    def describe(self, label: Callable[[Any], str] | None = None) -> str:
+        """One line: index, parameters (``label(cell)`` when given), exception type and message."""
+        what = _short(self.cell) if label is None else label(self.cell)
+        return f"cell {self.index} {what} failed: {self.error_type}: {self.message}"
 
-    def as_dict(self) -> dict[str, Any]:
-        """JSON-able record (``index``, ``cell``, ``error_type``, ``message``)."""
-        return {"index": self.index, "cell": _short(self.cell, limit=None), "error_type": self.error_type,
-                "message": self.message}
+    def as_dict(self, label: Callable[[Any], str] | None = None) -> dict[str, Any]:
+        """Record for JSON (``index``, ``cell``, ``error_type``, ``message``; ``label`` when given)."""
+        cell = self.cell if isinstance(self.cell, (dict, list, tuple, str, int, float, bool)) else repr(self.cell)
+        out = {"index": self.index, "cell": cell, "error_type": self.error_type, "message": self.message}
+        if label is not None:
+            out["label"] = label(self.cell)
+        return out
 
 
-def _short(cell: Any, limit: int | None = 400) -> str:
+def _short(cell: Any, limit: int = 400) -> str:
     text = repr(cell)
-    return text if limit is None or len(text) <= limit else text[: limit - 3] + "..."
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def default_workers() -> int:
@@ -247,12 +251,12 @@ def failures(results: Sequence[Any]) -> list[CellFailure]:
     return [r for r in results if isinstance(r, CellFailure)]
 
 
-def format_failures(results: Sequence[Any]) -> str:
-    """Report of the failed cells (empty string when none failed)."""
+def format_failures(results: Sequence[Any], label: Callable[[Any], str] | None = None) -> str:
+    """Report of the failed cells (empty string when none failed); ``label(cell)`` names a cell's parameters."""
     bad = failures(results)
     if not bad:
         return ""
-    lines = [f"{len(bad)} of {len(results)} cells failed:"] + [f"  {f.describe()}" for f in bad]
+    lines = [f"{len(bad)} of {len(results)} cells failed:"] + [f"  {f.describe(label)}" for f in bad]
     return "\n".join(lines)
 
 

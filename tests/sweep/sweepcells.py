@@ -1,0 +1,20 @@
+"""Top-level cell functions for the sweep tests (importable by worker processes)."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+
+def seeded_draw(cell: dict) -> dict:
+    """A seeded random draw and the worker's pid."""
+    rng = np.random.default_rng(cell["seed"])
+    return {"seed": cell["seed"], "x": rng.standard_normal(3).tolist(), "pid": os.getpid()}
+
+
+def fails_on_three(cell: dict) -> int:
+    """Raise for seed 3 (a failing cell), else return seed squared."""
+    if cell["seed"] == 3:
+        raise ZeroDivisionError(f"cell with seed {cell['seed']} divides by zero")
+    return cell["seed"] ** 2

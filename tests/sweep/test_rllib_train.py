@@ -1,0 +1,48 @@
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+pytest.importorskip("ray.rllib")
+
+from agents.rllib import build_parser, load_rllib_policy, main, train_rllib  # noqa: E402
+
+TINY = dict(iterations=1, train_batch_size=128, minibatch_size=64, num_epochs=1, hidden=(16,), seed=3,
+            env_config={"sea_state": "upper-4", "max_episode_steps": 64}, progress=False)
+
+
+def test_one_ppo_iteration_writes_a_checkpoint_that_flies(tmp_path, ray_local):
+    res = train_rllib(out=tmp_path / "run", num_env_runners=1, **TINY)
+    assert ray_local.is_initialized()  # joined the fixture's instance, did not shut it down
+    (it,) = res["iterations"]
+    assert it["env_steps"] >= 128
+    assert np.isfinite(it["policy_loss"]) and np.isfinite(it["vf_loss"])
+    cfg = json.loads((tmp_path / "run" / "config.json").read_text())
+    assert cfg["args"]["train_batch_size"] == 128 and cfg["versions"]["gymnasium"] == gym.__version__
+    assert len((tmp_path / "run" / "progress.jsonl").read_text().splitlines()) == 1
+    policy = load_rllib_policy(tmp_path / "run")
+    env = gym.make("hydrofoil_env/Seakeeping-v0", sea_state="upper-4")
+    obs, _ = env.reset(seed=11)
+    for _ in range(5):
+        action, state = policy.predict(obs, deterministic=True)
+        again, _ = policy.predict(obs, deterministic=True)
+        assert state is None and np.array_equal(action, again) and env.action_space.contains(action)
+        obs, *_ = env.step(action)
+    batch, _ = policy.predict(np.stack([obs, obs]))
+    assert batch.shape == (2, 4) and np.array_equal(batch[0], batch[1])
+    env.close()
+
+
+def test_bad_arguments(tmp_path, capsys):
+    for kwargs, name in [({"iterations": 0}, "iterations"), ({"algo": "dqn"}, "algo"),
+                         ({"minibatch_size": 999}, "minibatch_size"), ({"lr": -1.0}, "lr"),
+                         ({"env_config": {"speed_kn": 99.0}}, "speed")]:
+        with pytest.raises(ValueError, match=name):
+            train_rllib(out=tmp_path / "bad", **{**TINY, **kwargs})
+    with pytest.raises(ValueError, match="checkpoint_dir"):
+        load_rllib_policy(tmp_path)
+    with pytest.raises(SystemExit) as e:
+        main(["--out", str(tmp_path / "x"), "--iterations", "-2"])
+    assert e.value.code == 2 and "iterations" in capsys.readouterr().err
+    assert "--num-env-runners" in build_parser().format_help()
