@@ -42,6 +42,7 @@ __all__ = [
     "require_ray",
     "run_cells",
     "run_cells_from_args",
+    "sweep_map",
     "validate_sweep_args",
 ]
 
@@ -313,3 +314,20 @@ def run_cells_from_args(args: argparse.Namespace, fn: Callable[[Any], Any], cell
     validate_sweep_args(args)
     return run_cells(fn, cells, workers=args.workers, backend=args.backend, ray_address=args.ray_address,
                      progress=progress, desc=desc)
+
+
+def sweep_map(args: argparse.Namespace, *, progress: bool = True,
+              desc: str = "sweep") -> Callable[[Callable[[Any], Any], Sequence[Any]], list[Any]]:
+    """A ``map``-like ``map_fn(fn, cells) -> list`` running on the options of :func:`add_sweep_args`.
+
+    For code written around ``map`` (``map_fn(run_cell, cells)``): the options are validated here
+    (``ValueError`` naming the option), the cells run as :func:`run_cells` runs them, and a failed
+    cell comes back as a :class:`CellFailure` in its slot.
+    """
+    validate_sweep_args(args)
+
+    def map_fn(fn: Callable[[Any], Any], cells: Sequence[Any]) -> list[Any]:
+        return run_cells(fn, list(cells), workers=args.workers, backend=args.backend, ray_address=args.ray_address,
+                         progress=progress, desc=desc)
+
+    return map_fn

@@ -53,3 +53,23 @@ def test_ray_backend_without_ray_tells_how_to_install(monkeypatch):
     monkeypatch.setitem(sys.modules, "ray", None)  # as if Ray were not installed
     with pytest.raises(ImportError, match=r"pip install 'hydrofoil-env\[ray\]'"):
         run_cells(sweepcells.seeded_draw, CELLS, backend="ray", progress=False)
+
+
+def test_cli_helpers_parse_validate_and_map():
+    import argparse
+
+    from baselines.sweep import add_sweep_args, run_cells_from_args, sweep_map
+
+    p = add_sweep_args(argparse.ArgumentParser())
+    args = p.parse_args(["--workers", "2"])
+    assert (args.workers, args.backend, args.ray_address) == (2, "local", None)
+    assert p.parse_args([]).workers is None  # default: all CPUs
+    got = run_cells_from_args(args, sweepcells.fails_on_three, CELLS, progress=False)
+    mapped = sweep_map(args, progress=False)(sweepcells.fails_on_three, iter(CELLS))
+    assert [g for g in got if not isinstance(g, CellFailure)] == [0, 1, 4, 16, 25]
+    assert [type(g) for g in mapped] == [type(g) for g in got] and mapped[:3] == got[:3] and mapped[4:] == got[4:]
+    for bad in (["--workers", "0"], ["--workers", "-1"], ["--workers", "2.0"], ["--workers", "x"]):
+        with pytest.raises(SystemExit):
+            p.parse_args(bad)
+    with pytest.raises(ValueError, match="--ray-address needs --backend ray"):
+        sweep_map(p.parse_args(["--ray-address", "auto"]))
