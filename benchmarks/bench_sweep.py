@@ -35,6 +35,18 @@ def cells(duration_s: float) -> list[dict]:
     return _grid(args)
 
 
+def max_rel_diff(a: list, b: list) -> float | None:
+    """Largest relative difference of any numeric metric between two result lists (None if a cell failed)."""
+    worst = 0.0
+    for x, y in zip(a, b, strict=True):
+        if not isinstance(x, dict) or not isinstance(y, dict):
+            return None
+        for k, v in x.items():
+            if isinstance(v, float) and isinstance(y[k], float) and v != y[k]:
+                worst = max(worst, abs(v - y[k]) / max(abs(v), abs(y[k])))
+    return worst
+
+
 def timed(grid: list[dict], **kw) -> tuple[float, list]:
     t0 = time.perf_counter()
     res = run_grid(grid, progress=False, metrics_only=True, **kw)
@@ -74,7 +86,8 @@ def main() -> int:
         if reference is None:
             reference = res
         rows.append({"mode": name, **kw, "wall_s": round(best, 2), "wall_per_cell_s": round(best / len(grid), 3),
-                     "same_results_as_serial": res == reference, "failed_cells": len(bad),
+                     "same_results_as_serial": res == reference, "max_rel_diff_vs_serial": max_rel_diff(res, reference),
+                     "failed_cells": len(bad),
                      "load_avg_1min_before_after": load})
     for r in rows:
         r["speedup_vs_serial"] = round(rows[0]["wall_s"] / r["wall_s"], 2)
@@ -92,10 +105,12 @@ def main() -> int:
     with open(a.json, "w") as fh:
         json.dump(_jsonable(doc), fh, indent=2)
     print(f"16-cell hydrofoil-eval sweep, {a.duration_s:g} s flights, {os.cpu_count()} CPUs (shared machine)")
-    print(f"{'mode':<32} {'wall s':>8} {'s/cell':>7} {'speed-up':>9} {'same':>5}  load 1-min before/after")
+    print(f"{'mode':<32} {'wall s':>8} {'s/cell':>7} {'speed-up':>9} {'same':>5} {'max rel diff':>12}  "
+          "load 1-min before/after")
     for r in rows:
         print(f"{r['mode']:<32} {r['wall_s']:8.2f} {r['wall_per_cell_s']:7.3f} {r['speedup_vs_serial']:9.2f} "
-              f"{str(r['same_results_as_serial']):>5}  {r['load_avg_1min_before_after']}")
+              f"{str(r['same_results_as_serial']):>5} {r['max_rel_diff_vs_serial']:12.1e}  "
+              f"{r['load_avg_1min_before_after']}")
     print(f"wrote {a.json}")
     return 0
 

@@ -6,6 +6,10 @@ import os
 
 import numpy as np
 
+EVAL_GRID = ["--sea", "spectral", "--sea-state", "3", "upper-4", "--heading-deg", "0", "180", "--duration-s", "20",
+             "--warmup-s", "5", "--seed", "7", "--no-progress"]
+"""The 2 x 2 hydrofoil-eval grid of the equality tests (spectral sea: a bit-reproducible generator)."""
+
 
 def seeded_draw(cell: dict) -> dict:
     """A seeded random draw and the worker's pid."""

@@ -2,12 +2,12 @@ import json
 import sys
 
 import pytest
+import sweepcells
 
 from baselines.cli_eval import main as eval_main
 from baselines.superpose import main as superpose_main
 
-GRID = ["--sea-state", "3", "upper-4", "--heading-deg", "0", "180", "--duration-s", "20", "--warmup-s", "5",
-        "--seed", "7", "--no-progress"]
+GRID = sweepcells.EVAL_GRID
 
 
 def run_eval(tmp_path, name, *extra):

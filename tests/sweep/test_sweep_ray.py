@@ -8,8 +8,7 @@ from baselines.sweep import CellFailure, run_cells
 
 pytest.importorskip("ray")
 
-GRID = ["--sea-state", "3", "upper-4", "--heading-deg", "0", "180", "--duration-s", "20", "--warmup-s", "5",
-        "--seed", "7", "--no-progress"]
+GRID = sweepcells.EVAL_GRID
 
 
 def test_eval_grid_same_json_serial_and_on_ray(tmp_path, ray_local):
