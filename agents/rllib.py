@@ -11,7 +11,8 @@ gymnasium 1.2.2). Usage::
 in the driver), registers the environment in RLlib's registry through :func:`make_env` (which
 imports ``hydrofoil_env`` inside each env-runner process), trains ``iterations`` iterations and
 writes to ``out``: ``checkpoint/`` (an RLlib algorithm checkpoint, replaced atomically every
-``checkpoint_every`` iterations and at the end), ``config.json`` (the exact arguments, versions)
+``checkpoint_every`` iterations and at the end), ``config.json`` (the exact arguments, versions;
+``control`` and ``env_kwargs`` at the top level, as hydrofoil-train's run directories have them)
 and ``progress.jsonl`` (one line per iteration). :func:`load_rllib_policy` turns ``checkpoint/``
 (or the run directory) into an object with stable-baselines3's ``predict`` protocol, so the
 evaluator and the benchmark fly it like an SB3 model.
@@ -194,7 +195,8 @@ def train_rllib(*, out: str | os.PathLike, algo: str = "ppo", iterations: int = 
     import gymnasium
     import torch
 
-    record = {"args": args, "env_id": ENV_ID, "framework": "rllib",
+    record = {"args": args, "env_id": ENV_ID, "framework": "rllib", "algo": algo,
+              "control": env_config.get("control", "direct"), "env_kwargs": env_config,
               "versions": {"ray": ray.__version__, "gymnasium": gymnasium.__version__, "torch": torch.__version__,
                            "numpy": np.__version__, "python": sys.version.split()[0]}}
     (out_dir / "config.json").write_text(json.dumps(record, indent=2))
