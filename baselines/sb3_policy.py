@@ -10,6 +10,8 @@ residual mode).
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from hydrofoil_env.craft.model import CraftModel
@@ -22,6 +24,11 @@ __all__ = ["SB3SensorPolicy"]
 
 
 def _load(path: str):
+    """The saved model at ``path``: an SB3 ``.zip`` (any algorithm), or an RLlib checkpoint folder."""
+    if os.path.isdir(path):
+        from agents.rllib import load_rllib_policy  # needs the [ray] extra
+
+        return load_rllib_policy(path)
     try:
         import stable_baselines3 as sb3
     except ImportError as exc:  # pragma: no cover - depends on the install

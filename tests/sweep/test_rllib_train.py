@@ -35,13 +35,10 @@ def test_one_ppo_iteration_writes_a_checkpoint_that_flies(tmp_path, ray_local):
     assert cfg["control"] == "direct" and cfg["env_kwargs"] == TINY["env_config"]
 
 
-def test_the_evaluator_flies_a_checkpoint_through_the_sb3_adapter(tmp_path, ray_local, monkeypatch):
-    # the lead's one-line patch of baselines.sb3_policy._load (a folder -> load_rllib_policy), applied here
-    import baselines.sb3_policy as sb3_policy
+def test_the_evaluator_flies_a_checkpoint_through_the_sb3_adapter(tmp_path, ray_local):
     from baselines.evaluate import evaluate
 
     train_rllib(out=tmp_path / "run", num_env_runners=0, **TINY)
-    monkeypatch.setattr(sb3_policy, "_load", load_rllib_policy)
     runs = [evaluate(str(tmp_path / "run" / "checkpoint"), sea="spectral", duration=12.0, warmup=2.0, seed=5)
             for _ in range(2)]
     assert runs[0].metrics["rms_accel_steering_mps2"] == runs[1].metrics["rms_accel_steering_mps2"] > 0.0
