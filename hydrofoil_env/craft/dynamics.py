@@ -20,11 +20,14 @@ positions, depths and velocities are still this state's.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
 from ..sea.core_view import MODE_COMPONENTS, sea_at
+from ..sea.spectral import components_line_row, line_constants
+from ..sea.spectral import components_point_fast_row as _fast_row
 from .actuators import servo_rate
 from .foils import froude_ratio, strip_coefficients, strip_force
 from .hull import station_force
@@ -116,13 +119,15 @@ from .model import (
 from .propulsion import thrust
 from .struts import strut_force
 
-try:  # the sea team's vectorised drop-in for components_point on row i (same numbers to ~1e-15)
-    from ..sea.spectral import components_point_fast_row as _fast_row
-except ImportError:  # pragma: no cover - older sea package
-    _fast_row = None
-_FAST_ROW_MIN = 8 if _fast_row is not None else 1 << 30
+_FAST_ROW_MIN = 8
+"""Component count from which the vectorised kernels (and the strip/hull rows) are used."""
+LINE_TOL = 1e-12
+"""Largest deviation of a point from its row's equal spacing [m] (the rows are exact to rounding)."""
+LINE_MIN_POINTS = 3
+"""Shortest row evaluated by phasor recurrence (shorter ones are sampled point by point)."""
 
-__all__ = ["derivative", "derivative_inline", "hold_context", "held_point", "sea_or_held", "sea_point", "sea_sample"]
+__all__ = ["LineSet", "derivative", "derivative_inline", "hold_context", "held_point", "line_scratch", "point_lines",
+           "sea_or_held", "sea_point", "sea_sample"]
 
 
 @njit(cache=True, nogil=True)
@@ -257,6 +262,129 @@ def hold_context(x, t, dt, ctx):
     ctx[19] = 0.5 * dt
 
 
+class LineSet(NamedTuple):
+    """Straight rows of equally spaced sea-sample points of a craft (foil strips, hull stations).
+
+    Point indices are those of the held-sea array: strips 0..NS-1, struts NS..NS+2, hull stations
+    NS+3.. . ``line_of[j]``: row of point j or -1; ``rows[L, 0]``: point count M of row L, then its
+    M point indices in order; ``geo[L]``: body offset of the first point and the spacing [m].
+    """
+
+    line_of: np.ndarray  # (P,) int64
+    rows: np.ndarray  # (L, 1 + max M) int64
+    geo: np.ndarray  # (L, 6) float [m]
+
+
+def _runs(ids: list[int], r: np.ndarray, fixed: tuple[int, int], along: int, out: list) -> None:
+    """Append (indices, r0, d) for each run of >= LINE_MIN_POINTS equally spaced points sharing ``fixed``."""
+    keys: dict[tuple[float, float], list[int]] = {}
+    for j in ids:
+        keys.setdefault((float(r[j, fixed[0]]), float(r[j, fixed[1]])), []).append(j)
+    for group in keys.values():
+        group.sort(key=lambda j: r[j, along])
+        a = 0
+        while a < len(group):
+            b = a + 1
+            if b < len(group):
+                d = r[group[b], along] - r[group[a], along]
+                while b + 1 < len(group) and d > 0.0 and abs(r[group[b + 1], along] - r[group[a], along]
+                                                             - (b + 1 - a) * d) <= LINE_TOL:
+                    b += 1
+            run = group[a:b + 1]
+            if len(run) >= LINE_MIN_POINTS:
+                step = (r[run[-1]] - r[run[0]]) / (len(run) - 1)
+                out.append((run, r[run[0]].copy(), step))
+                a = b + 1
+            else:
+                a += 1
+
+
+_LINE_CACHE: dict[tuple[int, int], tuple[np.ndarray, np.ndarray, LineSet]] = {}
+
+
+def point_lines(model) -> LineSet:
+    """The :class:`LineSet` of a craft model (cached per model arrays).
+
+    Foil strips sharing (x, z) and hull stations sharing z (all at y = 0), sorted along the row;
+    runs of at least ``LINE_MIN_POINTS`` points equally spaced to ``LINE_TOL``.
+    """
+    key = (id(model.strip), id(model.hull))
+    hit = _LINE_CACHE.get(key)
+    if hit is not None and hit[0] is model.strip and hit[1] is model.hull:
+        return hit[2]
+    ns = model.strip.shape[0]
+    n_pts = ns + 3 + model.hull.shape[0]
+    r = np.zeros((n_pts, 3))
+    r[:ns] = model.strip[:, [S_X, S_Y, S_Z]]
+    r[ns + 3:, 0] = model.hull[:, H_X]
+    r[ns + 3:, 2] = model.hull[:, H_Z]
+    found: list = []
+    _runs(list(range(ns)), r, (0, 2), 1, found)
+    _runs(list(range(ns + 3, n_pts)), r, (1, 2), 0, found)
+    line_of = np.full(n_pts, -1, dtype=np.int64)
+    rows = np.zeros((max(1, len(found)), 1 + max([len(f[0]) for f in found], default=1)), dtype=np.int64)
+    geo = np.zeros((rows.shape[0], 6))
+    for L, (run, r0, d) in enumerate(found):
+        rows[L, 0] = len(run)
+        rows[L, 1:1 + len(run)] = run
+        line_of[run] = L
+        geo[L, :3] = r0
+        geo[L, 3:] = d
+    out = LineSet(line_of, rows, geo)
+    _LINE_CACHE[key] = (model.strip, model.hull, out)
+    return out
+
+
+@njit(cache=True, nogil=True)
+def line_scratch(sea, i, n_pts):
+    """Per-craft scratch of the row sampler: (pre (4, N), k_max in cnow[20], scr (6, N), pbuf (P, 5), cnow (21,))."""
+    n_comp = sea.amp.shape[1]
+    pre = np.empty((4, n_comp))
+    cnow = np.zeros(21)
+    if sea.mode == MODE_COMPONENTS and n_comp >= _FAST_ROW_MIN:
+        cnow[20] = line_constants(sea.amp, sea.omega, sea.kx, sea.ky, i, pre)
+    return pre, np.empty((6, n_comp)), np.zeros((n_pts, 5)), cnow
+
+
+@njit(inline="always")
+def fill_line(sea, i, L, lines, pre, scr, c, buf):
+    """Sample the sea at every point of row L into ``buf`` (rows of :func:`sea_or_held`'s hold layout).
+
+    ``c`` is a :func:`held_point` context: the step start (held sea: midpoint time and predicted
+    points) or the current state with dt/2 = 0 (sea sampled now at the points). The row's NED start
+    and spacing follow from the same affine map as each point's.
+    """
+    g = lines.geo
+    r0x, r0y, r0z = g[L, 0], g[L, 1], g[L, 2]
+    dx, dy, dz = g[L, 3], g[L, 4], g[L, 5]
+    p0x, p0y, p0z = held_point(c, r0x, r0y, r0z)
+    hd = c[19]
+    bx = dx + hd * (c[16] * dz - c[17] * dy)
+    by = dy + hd * (c[17] * dx - c[15] * dz)
+    bz = dz + hd * (c[15] * dy - c[16] * dx)
+    sx = c[0] * bx + c[1] * by + c[2] * bz
+    sy = c[3] * bx + c[4] * by + c[5] * bz
+    sz = c[6] * bx + c[7] * by + c[8] * bz
+    m = lines.rows[L, 0]
+    components_line_row(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, i, c[18], p0x, p0y, p0z, sx, sy, sz, pre,
+                        c[20], scr, buf, lines.rows[L, 1:1 + m])
+
+
+@njit(inline="always")
+def sea_at_point(sea, i, t, nx, ny, nz, rx, ry, rz, held, hold, j, ctx, lines, ln, use_line):
+    """The sea at point j: from its row if ``use_line`` and j lies on one, else :func:`sea_or_held`.
+
+    A row is sampled (:func:`fill_line`) at the first use of one of its points in an evaluation
+    (sea sampled now) or in a step (held sea).
+    """
+    if use_line and lines.line_of[j] >= 0:
+        buf = hold if held else ln[2]
+        if buf[j, 4] == 0.0:
+            fill_line(sea, i, lines.line_of[j], lines, ln[0], ln[1], ctx if held else ln[3], buf)
+        return buf[j, 0], buf[j, 1], buf[j, 2], buf[j, 3]
+    return sea_or_held(sea, i, t, nx, ny, nz, rx, ry, rz, held, hold, j, ctx)
+
+
 @njit(cache=True, nogil=True)
 def _accel_reading(r, dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g):
     """Vertical accelerometer at body offset r: -(specific force)_z - g [m/s^2], + = up."""
@@ -269,7 +397,8 @@ def _accel_reading(r, dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g):
     return gbz - az - g
 
 
-def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full, held, hold, ctx):
+def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full, held, hold, ctx, lines, ln,
+                use_lines):
     """State derivative of craft ``i`` (writes ``xdot``, ``work`` and, if ``full``, ``diag``).
 
     Args:
@@ -290,6 +419,11 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
             the sea at (t, this state's points); the bow sensor (``full`` only) is always sampled.
         hold: (NS + 3 + NH, 5) held sea per strip, strut, hull station (only used if ``held``).
         ctx: (20,) step-start context of :func:`held_point` (only used if ``held``).
+        lines: :class:`LineSet` of the model (see :func:`point_lines`).
+        ln: :func:`line_scratch` of this craft.
+        use_lines: Sample the sea of the strip rows (and, if ``full``, the hull row) by phasor
+            recurrence along each row (:func:`~hydrofoil_env.sea.spectral.components_line_row`;
+            equal to point-by-point sampling to ~1e-12); only for component seas with N >= 8.
     """
     strip = model.strip
     strut = model.strut
@@ -323,6 +457,17 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
     R20 = -st
     R21 = ct * sf
     R22 = ct * cf
+    if use_lines and not held:  # the rows are sampled now, at this state's points
+        cn = ln[3]
+        cn[0], cn[1], cn[2], cn[3], cn[4], cn[5], cn[6], cn[7], cn[8] = R00, R01, R02, R10, R11, R12, R20, R21, R22
+        cn[9], cn[10], cn[11] = px, py, pz
+        for a in range(12, 18):
+            cn[a] = 0.0
+        cn[18] = t
+        cn[19] = 0.0
+        pb = ln[2]
+        for a in range(pb.shape[0]):
+            pb[a, 4] = 0.0
 
     X = 0.0
     Y = 0.0
@@ -352,7 +497,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         nx = px + R00 * rx + R01 * ry + R02 * rz
         ny = py + R10 * rx + R11 * ry + R12 * rz
         nz = pz + R20 * rx + R21 * ry + R22 * rz
-        zeta, vn, ve, vd = sea_or_held(sea, i, t, nx, ny, nz, rx, ry, rz, held, hold, k, ctx)
+        zeta, vn, ve, vd = sea_at_point(sea, i, t, nx, ny, nz, rx, ry, rz, held, hold, k, ctx, lines, ln, use_lines)
         h = nz + zeta
         vx = uu + q * rz - rr * ry - (R00 * vn + R10 * ve + R20 * vd)
         vz = ww + p * ry - q * rx - (R02 * vn + R12 * ve + R22 * vd)
@@ -472,7 +617,8 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
             continue
         nx = px + R00 * rx + R02 * rz
         ny = py + R10 * rx + R12 * rz
-        zeta, vn, ve, vd = sea_or_held(sea, i, t, nx, ny, nz, rx, 0.0, rz, held, hold, ns + 3 + j, ctx)
+        zeta, vn, ve, vd = sea_at_point(sea, i, t, nx, ny, nz, rx, 0.0, rz, held, hold, ns + 3 + j, ctx, lines, ln,
+                                        use_lines and full)
         d = nz + zeta
         if d > dmax:
             dmax = d
@@ -588,9 +734,16 @@ _derivative_compiled = njit(cache=True, nogil=True)(_derivative)
 
 @njit(cache=True, nogil=True)
 def derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full):
-    """Compiled :func:`_derivative` with the sea sampled at (t, x) (no held sea)."""
+    """Compiled :func:`_derivative` with the sea sampled at (t, x), point by point (reference path).
+
+    The core (:func:`~hydrofoil_env.sim.core.advance`, ``evaluate``) samples the strip and hull
+    rows by phasor recurrence instead; the two agree to ~1e-12 (a test pins this).
+    """
+    n_pts = model.strip.shape[0] + 3 + model.hull.shape[0]
+    e = np.zeros((1, 1), dtype=np.int64)
+    lines = LineSet(np.full(n_pts, -1, dtype=np.int64), e, np.zeros((1, 6)))
     _derivative_compiled(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full, False,
-                         np.zeros((1, 5)), np.zeros(20))
+                         np.zeros((n_pts, 5)), np.zeros(20), lines, line_scratch(sea, i, n_pts), False)
 
 derivative_inline = njit(inline="always")(_derivative)
 """The same function inlined at numba-IR level into its caller (the RK4 loop has one call site), which

@@ -39,7 +39,9 @@ Kernels. The field is exported unchanged to the craft core (mode 0 ``SeaView``, 
   relative for k d <= 64, clamped at exp(-64) beyond (below 2e-28 of the surface value).
 * :func:`components_craft_into` / :func:`components_craft`: all P points of one craft at one time.
 * :func:`components_line_into`: a straight row of equally spaced points (foil strips) by phasor
-  recurrence along the row, exact to rounding.
+  recurrence along the row, exact to rounding; :func:`components_line_row` the same on row i of
+  the (n, N) arrays with precomputed constants (:func:`line_constants`), used by the craft core for
+  the foil strips and hull stations.
 * :func:`components_craft_batch` (serial) and :func:`components_craft_batch_parallel` (prange)
   over n craft; :func:`sea_points_into`: ``sea_at`` for all points of a craft, any view mode.
 """
@@ -280,27 +282,117 @@ def components_line_into(amp, omega, kx, ky, phase, t, p0, step, zeta_out, vel_o
     _phasor_pass(kx, ky, omega, phase, k, t, p0[0], p0[1], p0[2], cb, sb, eb)
     _phasor_pass(kx, ky, zero, zero, k, 0.0, step[0], step[1], step[2], cs, ss, es)
     for m in range(n_pts):
-        zs = 0.0
-        vn = 0.0
-        ve = 0.0
-        vd = 0.0
-        for j in range(n_comp):
-            c = cb[j]
-            sn = sb[j]
-            e = eb[j]
-            zs += amp[j] * c
-            vel = aw[j] * e
-            uh = vel * c
-            vn += uh * ux[j]
-            ve += uh * uy[j]
-            vd -= vel * sn
-            cb[j] = c * cs[j] - sn * ss[j]  # advance to the next point
-            sb[j] = sn * cs[j] + c * ss[j]
-            eb[j] = e * es[j]
+        zs, vn, ve, vd = _line_point(amp, aw, ux, uy, cb, sb, eb, cs, ss, es)
         zeta_out[m] = zs
         vel_out[m, 0] = vn
         vel_out[m, 1] = ve
         vel_out[m, 2] = vd
+
+
+@njit(inline="always")
+def _line_point(amp, aw, ux, uy, cb, sb, eb, cs, ss, es):
+    """Sums of one point of a row from the phasors (cb, sb, eb), then advance them by (cs, ss, es)."""
+    zs = 0.0
+    vn = 0.0
+    ve = 0.0
+    vd = 0.0
+    for j in range(amp.shape[0]):
+        c = cb[j]
+        sn = sb[j]
+        e = eb[j]
+        zs += amp[j] * c
+        vel = aw[j] * e
+        uh = vel * c
+        vn += uh * ux[j]
+        ve += uh * uy[j]
+        vd -= vel * sn
+        cb[j] = c * cs[j] - sn * ss[j]  # advance to the next point
+        sb[j] = sn * cs[j] + c * ss[j]
+        eb[j] = e * es[j]
+    return zs, vn, ve, vd
+
+
+@njit(cache=True, nogil=True)
+def line_constants(amp, omega, kx, ky, i, pre):
+    """Per-component constants of row i for :func:`components_line_row`, into ``pre`` (4, N).
+
+    Rows: a omega [m/s], unit travel direction (k_x / k, k_y / k) [-], k = omega^2 / g [rad/m].
+
+    Returns:
+        max k [rad/m].
+    """
+    k_max = 0.0
+    for j in range(amp.shape[1]):
+        w = omega[i, j]
+        k = w * w * _INV_G
+        pre[0, j] = amp[i, j] * w
+        pre[1, j] = kx[i, j] / k if k > 0.0 else 0.0
+        pre[2, j] = ky[i, j] / k if k > 0.0 else 0.0
+        pre[3, j] = k
+        k_max = max(k_max, k)
+    return k_max
+
+
+@njit(cache=True, fastmath=_FM_POINT, nogil=True)
+def components_line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k_max, scr, out, rows):
+    """:func:`components_point_fast_row` at the M points p0 + m s of a straight row, by phasor recurrence.
+
+    Per component the phasor exp(i (k.p0 - omega t + eps)) and depth factor exp(-k d0) are computed
+    once (as in ``components_point_fast_row``) and advanced point to point by exp(i k.s) and
+    exp(-k s_z): one complex and one real multiply per point and component instead of a fresh
+    sin, cos and exp. Equal to the direct evaluation at each point to ~1e-12 of the amplitude sum
+    (the direct phase argument itself carries ~1e-16 |arg| rounding). Where the row crosses the
+    mean surface (the depth clamp max(z, 0) is not linear along it) or max(k) |s_z| > 64, the
+    points are evaluated directly.
+
+    Args:
+        amp, omega, kx, ky, phase: (n, N) component arrays [m, rad/s, rad/m, rad/m, rad].
+        i: Row (craft).
+        t: Time [s].
+        p0x, p0y, p0z: NED position of the first point [m].
+        sx, sy, sz: NED spacing of the points [m].
+        pre: (4, N) from :func:`line_constants` for row i; k_max its return value [rad/m].
+        scr: (6, N) scratch.
+        out: (P, >= 5) output: row ``rows[m]`` gets (zeta, v_n, v_e, v_d) of point m and out[., 4] = 1.
+        rows: (M,) output rows; M sets the number of points.
+    """
+    n_pts = rows.shape[0]
+    z_last = p0z + (n_pts - 1) * sz
+    if p0z >= 0.0 and z_last >= 0.0 and k_max * abs(sz) <= -_EXP_FLOOR:
+        d0 = p0z
+        dz = sz
+    elif p0z <= 0.0 and z_last <= 0.0:
+        d0 = 0.0
+        dz = 0.0
+    else:
+        for m in range(n_pts):
+            r = rows[m]
+            out[r, 0], out[r, 1], out[r, 2], out[r, 3] = components_point_fast_row(
+                amp, omega, kx, ky, phase, i, t, p0x + m * sx, p0y + m * sy, p0z + m * sz)
+            out[r, 4] = 1.0
+        return
+    k = pre[3]
+    cb = scr[0]
+    sb = scr[1]
+    eb = scr[2]
+    cs = scr[3]
+    ss = scr[4]
+    es = scr[5]
+    for j in range(amp.shape[1]):
+        c, sn = _sincos(kx[i, j] * p0x + ky[i, j] * p0y - omega[i, j] * t + phase[i, j])
+        cb[j] = c
+        sb[j] = sn
+        eb[j] = _exp_small(-k[j] * d0)
+        c, sn = _sincos(kx[i, j] * sx + ky[i, j] * sy)
+        cs[j] = c
+        ss[j] = sn
+        es[j] = _exp_small(-k[j] * dz)
+    amp_i = amp[i]
+    for m in range(n_pts):
+        r = rows[m]
+        out[r, 0], out[r, 1], out[r, 2], out[r, 3] = _line_point(amp_i, pre[0], pre[1], pre[2], cb, sb, eb, cs,
+                                                                 ss, es)
+        out[r, 4] = 1.0
 
 
 @njit(cache=True, nogil=True)
@@ -587,7 +679,9 @@ __all__ = [
     "components_craft_batch_parallel",
     "components_craft_into",
     "components_line_into",
+    "components_line_row",
     "components_point_fast",
     "components_point_fast_row",
+    "line_constants",
     "sea_points_into",
 ]

@@ -36,7 +36,7 @@ import numpy as np
 from numba import njit
 
 from ..craft.actuators import servo_saturated
-from ..craft.dynamics import derivative_inline, hold_context
+from ..craft.dynamics import _FAST_ROW_MIN, derivative_inline, hold_context, line_scratch, point_lines
 from ..craft.layout import (
     A_BROACH_COUNT,
     A_BROACH_NOW,
@@ -137,7 +137,7 @@ def update_flags(model, x, u, aux, work):
 
 @njit(cache=True, nogil=True)
 def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final,
-                t_fin, fin_xdot, fin_diag):
+                t_fin, fin_xdot, fin_diag, lines):
     """Advance craft ``i`` by ``n_steps`` RK4 steps in place (``x``, ``aux``), optionally recording.
 
     When ``record`` is set, ``rec_x[s]``, ``rec_aux[s]`` and ``rec_diag[s]`` receive the state,
@@ -156,8 +156,12 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
     xs = np.empty(nx)
     work = np.empty(2 * ns + 7)
     diag = np.empty(43 + 2 * ns)
-    hold = np.zeros((ns + 3 + model.hull.shape[0], 5))
-    ctx = np.zeros(20)
+    n_pts = ns + 3 + model.hull.shape[0]
+    hold = np.zeros((n_pts, 5))
+    ln = line_scratch(sea, i, n_pts)
+    use_lines = sea.mode == MODE_COMPONENTS and sea.amp.shape[1] >= _FAST_ROW_MIN and lines.rows[0, 0] > 0
+    ctx = np.zeros(21)
+    ctx[20] = ln[3][20]  # k_max of the rows' sampler
     h = 0.5 * dt
     for s in range(n_steps):
         t = t0 + s * dt
@@ -182,7 +186,8 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
                 ts = t + c
                 full = False
                 hs = held
-            derivative_inline(model, sea, i, ts, xs, u, aux, zb, ks[stage], work, diag, full, hs, hold, ctx)
+            derivative_inline(model, sea, i, ts, xs, u, aux, zb, ks[stage], work, diag, full, hs, hold, ctx, lines, ln,
+                              use_lines)
             if stage == 0:
                 if not checked:
                     checked = True
@@ -208,15 +213,16 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
             x[j] = x[j] + (dt / 6.0) * (ks[0, j] + 2.0 * ks[1, j] + 2.0 * ks[2, j] + ks[3, j])
     if final:
         # end-state evaluation: derivative into fin_xdot, diagnostics into fin_diag; flags untouched
-        derivative_inline(model, sea, i, t_fin, x, u, aux, zb, fin_xdot, work, fin_diag, True, False, hold, ctx)
+        derivative_inline(model, sea, i, t_fin, x, u, aux, zb, fin_xdot, work, fin_diag, True, False, hold, ctx,
+                          lines, ln, use_lines)
 
 
 @njit(cache=True, nogil=True)
 def _advance_serial(model, sea, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final,
-                    t_fin, fin_xdot, fin_diag):
+                    t_fin, fin_xdot, fin_diag, lines):
     for i in range(x.shape[0]):
         advance_one(model, sea, i, x[i], u[i], aux[i], t[i], dt, n_steps, zb[i], rec_x[i], rec_aux[i],
-                    rec_diag[i], record, held, final, t_fin[i], fin_xdot[i], fin_diag[i])
+                    rec_diag[i], record, held, final, t_fin[i], fin_xdot[i], fin_diag[i], lines)
 
 
 def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, parallel, held=False,
@@ -229,16 +235,17 @@ def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, r
     if parallel is None:
         parallel = n >= 16
     workers = min(_CPUS, n) if parallel else 1
+    lines = point_lines(model)
     if workers < 2:
         _advance_serial(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final,
-                        t_fin, fin_xdot, fin_diag)
+                        t_fin, fin_xdot, fin_diag, lines)
         return
     edges = np.linspace(0, n, workers + 1).astype(int)
 
     def chunk(a: int, b: int) -> None:
         _advance_serial(model, _slice_view(sea, a, b), x[a:b], u[a:b], aux[a:b], tt[a:b], dt, n_steps, zb[a:b],
                         rec_x[a:b], rec_aux[a:b], rec_diag[a:b], record, held, final, t_fin[a:b], fin_xdot[a:b],
-                        fin_diag[a:b])
+                        fin_diag[a:b], lines)
 
     with ThreadPoolExecutor(max_workers=workers) as pool:
         futures = [pool.submit(chunk, int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]

@@ -1,0 +1,97 @@
+"""The strip and hull rows sampled by phasor recurrence equal point-by-point sampling to ~1e-12."""
+
+import numpy as np
+import pytest
+
+from hydrofoil_env.craft import build_model, ref70_canard
+from hydrofoil_env.craft.dynamics import LINE_TOL, derivative, point_lines
+from hydrofoil_env.craft.layout import D_KEEL_CLEAR, D_SENS, D_STRIP_H, SENSOR_NAMES
+from hydrofoil_env.craft.model import H_X, H_Z, S_X, S_Y, S_Z
+from hydrofoil_env.sea.sea_states import resolve_spectrum
+from hydrofoil_env.sea.spectral import SpectralSea, components_line_row, components_point_fast_row, line_constants
+from hydrofoil_env.sim import CoreState, evaluate
+from hydrofoil_env.sim.state import layout
+
+BOW = SENSOR_NAMES.index("bow_height")
+
+
+def _sea(seed, heading=0.3, spreading=None):
+    spec = resolve_spectrum("neumann", sea_state="upper-5")
+    return SpectralSea(spec, heading=heading, rng=np.random.default_rng(seed), n=1, n_components=200,
+                       spreading_s=spreading).core_view()
+
+
+@pytest.mark.parametrize("craft", ["ref70", "ref70_canard"])
+def test_point_lines_cover_the_rows_of_the_craft(model, craft):
+    m = model if craft == "ref70" else build_model(ref70_canard())
+    lines = point_lines(m)
+    ns = m.strip.shape[0]
+    r = np.zeros((ns + 3 + m.hull.shape[0], 3))
+    r[:ns] = m.strip[:, [S_X, S_Y, S_Z]]
+    r[ns + 3:, 0] = m.hull[:, H_X]
+    r[ns + 3:, 2] = m.hull[:, H_Z]
+    counts = sorted(int(c) for c in lines.rows[:, 0])
+    # ref70: aft foil, forward foil (both halves), hull stations; canard: canard foil, main foil, hull
+    assert counts == {"ref70": [5, 10, 10], "ref70_canard": [6, 10, 10]}[craft]
+    for L in range(lines.rows.shape[0]):
+        idx = lines.rows[L, 1:1 + lines.rows[L, 0]]
+        assert np.all(lines.line_of[idx] == L)
+        pred = lines.geo[L, :3] + np.arange(idx.size)[:, None] * lines.geo[L, 3:]
+        assert np.abs(pred - r[idx]).max() <= LINE_TOL
+    assert np.all(lines.line_of[ns:ns + 3] == -1)  # struts are sampled one by one
+    assert (lines.line_of >= 0).sum() == ns + m.hull.shape[0]
+
+
+@pytest.mark.parametrize("z0, dz", [(1.5, 0.05), (-2.0, 0.1), (-0.3, 0.2), (30.0, -0.8)],
+                         ids=["below", "above", "crossing", "deep"])
+def test_line_row_equals_direct_points(z0, dz):
+    sea = _sea(4, spreading=5.0)
+    n_comp = sea.amp.shape[1]
+    pre = np.empty((4, n_comp))
+    k_max = line_constants(sea.amp, sea.omega, sea.kx, sea.ky, 0, pre)
+    rows = np.array([3, 0, 7, 1, 5, 2], dtype=np.int64)
+    out = np.zeros((8, 5))
+    p0 = np.array([11873.2, -412.7, z0])
+    step = np.array([0.31, -0.55, dz])
+    t = 587.3
+    components_line_row(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, 0, t, *p0, *step, pre, k_max,
+                        np.empty((6, n_comp)), out, rows)
+    scale = np.array([np.abs(sea.amp).sum()] + 3 * [np.abs(sea.amp * sea.omega).sum()])
+    for m, r in enumerate(rows):
+        p = p0 + m * step
+        ref = np.array(components_point_fast_row(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, 0, t, *p))
+        assert out[r, 4] == 1.0
+        assert np.all(np.abs(out[r, :4] - ref) <= 1e-12 * scale)
+    assert np.all(out[[4, 6], :] == 0.0)  # rows not listed are untouched
+
+
+def test_core_rows_equal_point_by_point_derivative(model, trimmed):
+    """evaluate() (rows by recurrence, every hull station in full mode) vs the reference derivative."""
+    lay = layout(model)
+    rng = np.random.default_rng(7)
+    sea = _sea(2)
+    scale = np.abs(sea.amp).sum()
+    ns = model.strip.shape[0]
+    wet = 0
+    for _ in range(12):
+        x = trimmed.state.x.copy()
+        x[0, 0] = rng.uniform(0.0, 12000.0)
+        x[0, 1] = rng.uniform(-100.0, 100.0)
+        x[0, 2] += rng.uniform(-1.5, 3.0)  # up to hull contact
+        x[0, 3:6] += rng.uniform(-0.2, 0.2, 3)
+        x[0, 6:12] += rng.uniform(-1.0, 1.0, 6)
+        t = rng.uniform(0.0, 600.0)
+        xd, d = evaluate(model, CoreState(x, trimmed.state.aux), trimmed.command, sea, t)
+        xd_ref = np.zeros(lay.n_state)
+        d_ref = np.zeros(lay.n_diag)
+        work = np.zeros(2 * model.strip.shape[0] + 7)
+        derivative(model, sea, 0, t, x[0], trimmed.command, trimmed.state.aux[0].copy(), scale, xd_ref, work,
+                   d_ref, True)
+        wet += d_ref[D_KEEL_CLEAR] < 0.0
+        # submergence, keel clearance, bow height to 1e-12 of the amplitude sum
+        h = np.r_[D_STRIP_H:D_STRIP_H + ns, D_KEEL_CLEAR, D_SENS + BOW]
+        assert np.abs(d[0, h] - d_ref[h]).max() <= 1e-12 * scale
+        # everything else (forces, sensors, derivative) to rounding of its own size
+        np.testing.assert_allclose(d[0], d_ref, rtol=1e-9, atol=1e-9 * np.abs(d_ref).max())
+        np.testing.assert_allclose(xd[0], xd_ref, rtol=1e-9, atol=1e-12)
+    assert 0 < wet < 12  # both dry and wet hull rows were exercised
