@@ -27,6 +27,7 @@ from hydrofoil_env.constants import DEG, FOOT, KNOT
 from hydrofoil_env.control.acs import TUNINGS
 from hydrofoil_env.sea.sea_states import sea_state_names
 from hydrofoil_env.sea.spectra import SPECTRA
+from hydrofoil_env.sim.core import PHYSICS_DT
 
 from .evaluate import METRIC_KEYS, EvalResult, evaluate
 
@@ -60,7 +61,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speed-kn", type=float, nargs="+", default=[40.0], help="speed(s) [kn]")
     p.add_argument("--duration-s", type=float, default=600.0, help="flight time [s]")
     p.add_argument("--warmup-s", type=float, default=10.0, help="start of the statistics window [s]")
-    p.add_argument("--dt", type=float, default=0.01, help="physics step [s]")
+    p.add_argument("--dt", type=float, default=PHYSICS_DT, help="physics step [s]")
     p.add_argument("--control-dt-s", type=float, default=0.05, help="controller period [s] (20 Hz)")
     p.add_argument("--turn-rate-dps", type=float, default=None, help="helm yaw-rate command [deg/s] (fixed helm)")
     p.add_argument("--turn-start-s", type=float, default=10.0, help="time the helm is put over [s]")

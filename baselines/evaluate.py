@@ -38,6 +38,7 @@ from hydrofoil_env.envs.mdp import (
     MIN_SPEED_FRACTION,
 )
 from hydrofoil_env.sea.factory import GENERATORS, make_sea, make_spectrum_from_selectors
+from hydrofoil_env.sim.core import PHYSICS_DT
 from hydrofoil_env.sim.simulate import Trajectory, simulate
 from hydrofoil_env.sim.trim import trim
 from hydrofoil_env.validation import check_choice, check_range
@@ -170,7 +171,7 @@ def metrics_from_trajectory(trj: Trajectory, *, warmup: float, bow_height_setpoi
 def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: str = "neumann",
              sea_state: int | str | None = None, hs: float | None = None, wind_speed: float | None = None,
              tp: float | None = None, wave_height: float | None = None, wave_length: float | None = None,
-             heading: float = 0.0, speed: float = 40.0 * KNOT, duration: float = 600.0, dt: float = 0.01,
+             heading: float = 0.0, speed: float = 40.0 * KNOT, duration: float = 600.0, dt: float = PHYSICS_DT,
              control_dt: float = 0.05, seed: int = 1, acs_tuning: str = "default", turn_rate: float | None = None,
              turn_start: float = 10.0, warmup: float = 10.0, craft: CraftParams | CraftModel | None = None,
              n_components: int = 200, sensor_noise_seed: bool = True) -> EvalResult:

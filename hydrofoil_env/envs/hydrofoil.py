@@ -34,7 +34,7 @@ class HydrofoilEnv(gym.Env):
     The task is ride comfort: small vertical acceleration at the steering station while holding
     height, without broaching the foils or touching the hull.
 
-    The physics runs at ``1/physics_dt`` (default 100 Hz, RK4); the agent acts at ``agent_hz``
+    The physics runs at ``1/physics_dt`` (default 40 Hz, RK4); the agent acts at ``agent_hz``
     (default 20 Hz), ``dt = physics_dt * n_substeps`` (0.05 s). The same batched core drives
     ``HydrofoilVectorEnv`` (``gym.make_vec(..., vectorization_mode="vector_entry_point")``) and the
     SB3 adapter ``HydrofoilSB3VecEnv``.
@@ -136,7 +136,7 @@ class HydrofoilEnv(gym.Env):
     | ``residual_scale``    | float          | 0.25       | residual: fraction of each limit per unit action |
     | ``acs_tuning``        | str            | "default"  | residual: ACS gains ("default" or "paper")     |
     | ``agent_hz``          | float          | 20.0       | agent rate [Hz]; must divide 1 / physics_dt    |
-    | ``physics_dt``        | float          | 0.01       | RK4 step [s]                                   |
+    | ``physics_dt``        | float          | 0.025      | RK4 step [s] (``sim.PHYSICS_DT``)              |
     | ``sea_sampling``      | str            | "step"     | sea once per RK4 step ("step") or per stage ("stage") |
     | ``sensor_noise``      | bool           | False      | seeded sensor noise (``SENSOR_NOISE_RMS``)     |
     | ``craft``             | str            | "ref70"    | "ref70" or "ref70_canard"                      |

@@ -49,7 +49,7 @@ from ..craft.params import SensorParams, ref70, ref70_canard
 from ..sea.core_view import MODE_TABLE, SeaView
 from ..sea.factory import GENERATORS, make_sea, make_spectrum_from_selectors
 from ..sea.spectra import SPECTRA, WaveSpectrum
-from ..sim.core import SEA_SAMPLINGS, advance, evaluate, sea_bound
+from ..sim.core import PHYSICS_DT, SEA_SAMPLINGS, advance, evaluate, sea_bound
 from ..sim.state import CoreState
 from ..sim.trim import TrimResult, trim
 from ..validation import check_choice, check_range
@@ -193,7 +193,7 @@ class EnvConfig:
 def make_config(*, sea: str = "spectral", spectrum: str = "neumann", sea_state: object = None,
                 hs_m: object = None, wind_speed_kn: object = None, wave_height_ft: object = 5.0,
                 wave_length_ft: object = 75.0, heading_deg: object = 0.0, speed_kn: object = 40.0,
-                control: str = "direct", agent_hz: float = 20.0, physics_dt: float = 0.01,
+                control: str = "direct", agent_hz: float = 20.0, physics_dt: float = PHYSICS_DT,
                 max_episode_steps: int | None = None, sensor_noise: bool = False, craft: str = "ref70",
                 reward_weights: RewardWeights | dict | None = None, residual_scale: float = 0.25,
                 n_components: int = 200, acs_tuning: str = "default", sea_sampling: str = "step") -> EnvConfig:

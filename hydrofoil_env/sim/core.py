@@ -66,7 +66,22 @@ from .state import CoreState, layout, validate_command, validate_state
 
 _CPUS = os.cpu_count() or 1  # os.cpu_count() costs ~6 us per call
 
-__all__ = ["SEA_SAMPLINGS", "advance", "evaluate", "sea_bound", "step"]
+__all__ = ["PHYSICS_DT", "SEA_SAMPLINGS", "advance", "evaluate", "sea_bound", "step"]
+
+PHYSICS_DT = 0.025
+"""The default physics (RK4) step [s] of ``simulate``, the environment and ``hydrofoil-eval``.
+
+2 RK4 steps per 20 Hz agent / ACS step. Closed-loop accuracy (``benchmarks/physics_dt_accuracy.py``,
+JSON in ``benchmarks/results/speed/``: ACS, 40 kn, spectral Neumann seas, seeds 1-3, 120 s, held sea
+``"step"``, against dt = 0.005 s with the sea exact per stage): upper sea state 4 head sea, the RMS
+steering-station acceleration changes by +0.31 % (dt = 0.01: +0.06 %), RMS pitch by -0.004 %, RMS
+bow-height error by -0.06 %; the 20 Hz time series differ by 1.1 % (acceleration) and 0.13 %
+(pitch) of their RMS; 30 deg bow sea: +0.34 % RMS acceleration. dt = 0.05 s: +2.1 %. In upper sea
+state 5 (hull contacts every few seconds, RMS acceleration ~9.6 m/s^2) the flight is chaotic: a
+1e-6 m/s change of the initial heave velocity alone moves the RMS acceleration by 0.6 % and the
+time series by 26 %; there dt = 0.025 s changes the RMS acceleration by -4.1 % (dt = 0.01: -0.6 %).
+Every run stayed finite and foilborne up to dt = 0.05 s (servo lag 0.04 s, hull contacts).
+"""
 
 
 @njit(cache=True, nogil=True)

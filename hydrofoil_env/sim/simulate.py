@@ -36,7 +36,7 @@ from ..craft.params import CraftParams
 from ..craft.sensors import SensorFilter, sensor_index
 from ..sea.core_view import SeaView
 from ..validation import check_choice, check_range
-from .core import SEA_SAMPLINGS, advance, evaluate, sea_bound
+from .core import PHYSICS_DT, SEA_SAMPLINGS, advance, evaluate, sea_bound
 from .state import CoreState, layout, validate_command, validate_state
 from .trim import TrimResult, trim
 
@@ -144,7 +144,7 @@ def _resolve_sea(sea: object, t_end: float) -> SeaView:
 
 
 def simulate(craft: CraftParams | CraftModel, sea: object, command: np.ndarray | CommandFn | None,
-             duration: float, dt: float = 0.01, *, initial: CoreState | TrimResult | None = None,
+             duration: float, dt: float = PHYSICS_DT, *, initial: CoreState | TrimResult | None = None,
              t0: float = 0.0, control_dt: float | None = None, rng: np.random.Generator | None = None,
              parallel: bool | None = None, sea_sampling: str = "step") -> Trajectory:
     """Fly n craft through a sea and record everything.
@@ -157,7 +157,7 @@ def simulate(craft: CraftParams | CraftModel, sea: object, command: np.ndarray |
             physics step); a callable ``command(t, measured_sensors (n, 11), state) -> (n, 5)``
             called every ``control_dt``; or ``None`` = the trim command of ``initial``.
         duration: Simulated time [s] (rounded to whole steps).
-        dt: Physics step [s].
+        dt: Physics step [s] (default :data:`~hydrofoil_env.sim.core.PHYSICS_DT`).
         initial: Start state (n = 1 broadcast to the sea's n); default: trim at design speed/depth.
         t0: Start time [s].
         control_dt: Controller period [s] for a callable command (default ``dt``; rounded to steps).

@@ -8,7 +8,7 @@ from envhelpers import make
 
 from hydrofoil_env.control import acs_command, acs_params, acs_reset
 from hydrofoil_env.craft.layout import SENSOR_NAMES
-from hydrofoil_env.sim import simulate
+from hydrofoil_env.sim import PHYSICS_DT, simulate
 
 AZ = SENSOR_NAMES.index("az_steering")
 
@@ -37,11 +37,13 @@ def test_zero_residual_equals_simulate_with_acs(kwargs):
         u, state["s"] = acs_command(p, state["s"], measured, setpoint, 0.05)
         return u
 
-    traj = simulate(b.model, view, acs, duration=n_steps * 0.05, dt=0.01, initial=tr, control_dt=0.05)
+    dt, every = b.cfg.physics_dt, b.cfg.n_substeps
+    assert dt == PHYSICS_DT  # the env's default step is the one of simulate / hydrofoil-eval
+    traj = simulate(b.model, view, acs, duration=n_steps * 0.05, initial=tr, control_dt=0.05)
     # bit-identical states at every agent step, identical measured sensors
-    assert np.array_equal(np.array(xs), traj.x[0, 5::5])
+    assert np.array_equal(np.array(xs), traj.x[0, every::every])
     assert np.array_equal(b.measured[0], traj.measured[0, -1])
-    az_sim = traj.measured[0, 5::5, AZ]
+    az_sim = traj.measured[0, every::every, AZ]
     assert np.array_equal(np.array(az), az_sim)
     assert np.sqrt(np.mean(np.square(az))) == np.sqrt(np.mean(np.square(az_sim)))
 
@@ -86,9 +88,10 @@ def test_shaped_noise_streams_and_matches_simulate():
         return u
 
     view = sea_copy.core_view_until(n_steps * 0.05 + 0.1, t_start=0.0)  # the whole episode in one table
-    traj = simulate(b.model, view, acs, duration=n_steps * 0.05, dt=0.01, initial=tr, control_dt=0.05)
+    every = b.cfg.n_substeps
+    traj = simulate(b.model, view, acs, duration=n_steps * 0.05, dt=b.cfg.physics_dt, initial=tr, control_dt=0.05)
     xs = np.array(xs)
-    sim = traj.x[0, 5::5]
+    sim = traj.x[0, every::every]
     # bit-identical up to the first table extension (10 s); after it the streamed table has a later
     # origin t0 and the sea's interpolation index (t - t0) / dt rounds in the last bit
     assert np.array_equal(xs[:199], sim[:199])
