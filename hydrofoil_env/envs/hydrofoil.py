@@ -212,10 +212,10 @@ class HydrofoilEnv(gym.Env):
         if not self._ready:
             raise gym.error.ResetNeeded("call reset() before step()")
         a = spaces.validate_action(action, None)
-        obs, reward, terminated, truncated, info = self._batch.step(a)
+        obs, reward, terminated, truncated = self._batch.step_arrays(a)
         if self.render_mode == "human":
             self.render()
-        return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), {k: v[0] for k, v in info.items()}
+        return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), self._batch.info_row(0)
 
     def render(self):
         """An RGB frame (``rgb_array``) or a window update (``human``)."""

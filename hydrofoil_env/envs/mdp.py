@@ -25,22 +25,13 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numba import njit
 
 from ..constants import DEG, KNOT, G, deg_to_rad, ft_to_m, kn_to_mps
 from ..craft.layout import (
-    A_BROACH_NOW,
-    A_HULL_NOW,
-    A_SAT_NOW,
     C_THROTTLE,
-    D_KEEL_CLEAR,
     D_SENS,
     D_STRIP_H,
-    D_TAU_HULL,
-    IPHI,
     IPSI,
-    ITHETA,
-    IU,
     N_SENS,
     SENSOR_NAMES,
 )
@@ -49,12 +40,27 @@ from ..craft.params import SensorParams, ref70, ref70_canard
 from ..sea.core_view import MODE_TABLE, SeaView
 from ..sea.factory import GENERATORS, make_sea, make_spectrum_from_selectors
 from ..sea.spectra import SPECTRA, WaveSpectrum
-from ..sim.core import PHYSICS_DT, SEA_SAMPLINGS, advance, evaluate, sea_bound
+from ..sim.core import PHYSICS_DT, SEA_SAMPLINGS, advance_final, evaluate, sea_bound
 from ..sim.state import CoreState
 from ..sim.trim import TrimResult, trim
 from ..validation import check_choice, check_range
 from . import spaces
-from .rewards import REWARD_TERMS, RewardWeights, make_weights, reward_terms
+from .rewards import REWARD_TERMS, RewardWeights, make_weights, weight_vector
+from .step_kernel import (  # noqa: F401  (the thresholds are part of this module's interface)
+    MAX_HULL_LOAD,
+    MAX_KEEL_IMMERSION,
+    MAX_PITCH,
+    MAX_ROLL,
+    MIN_FOIL_DEPTH,
+    MIN_SPEED_FRACTION,
+    N_FLAG,
+    N_FLOAT,
+    SHAPED_NOISE_HEADING_TOL,
+    SHAPED_NOISE_SPEED_TOL,
+    info_row,
+    info_views,
+    post_step,
+)
 
 __all__ = [
     "CRAFTS",
@@ -85,28 +91,12 @@ SEA_SELECTORS = ("sea_state", "hs_m", "wind_speed_kn")
 SHAPED_NOISE_CHUNK = 10.0
 """Seconds of shaped-noise table generated per extension [s]."""
 
-# Episode end (crash) thresholds.
-MAX_ROLL = 30.0 * DEG
-"""Capsize: |roll| beyond this [rad]."""
-MAX_PITCH = 15.0 * DEG
-"""Capsize (pitch-pole): |pitch| beyond this [rad]."""
-MAX_KEEL_IMMERSION = 0.5
-"""Hull slam: keel more than this below the local surface [m]."""
-MAX_HULL_LOAD = 1.0
-"""Hull slam: vertical hull-contact force beyond this fraction of the weight [-]."""
-MIN_SPEED_FRACTION = 0.6
-"""Loss of foilborne flight: speed below this fraction of the set-point [-]."""
-MIN_FOIL_DEPTH = -0.25
-"""Loss of foilborne flight: a foil's mean submergence below this (foil clear of the water) [m]."""
-SHAPED_NOISE_SPEED_TOL = 0.5
-"""Shaped-noise validity (as ``ShapedNoiseSea.check_motion``'s default): |speed - fitted| [m/s]."""
-SHAPED_NOISE_HEADING_TOL = 5.0 * DEG
-"""Shaped-noise validity (as ``ShapedNoiseSea.check_motion``'s default): |course change| [rad]."""
-
 INFO_KEYS = ("az_steering", "roll", "pitch", "bow_height", "height_error", "speed", "heading_error",
              "foil_submergence", "keel_clearance", "broached", "hull_contact", "saturated", "crash",
              "capsize", "hull_slam", "flight_lost", "numerical_failure", "sea_valid", "time")
 """Physical quantities in ``info`` (besides the reward terms), see :meth:`Batch.step`."""
+STEP_INFO_KEYS = INFO_KEYS + REWARD_TERMS
+"""``info`` keys of a step, in order (a reset has ``INFO_KEYS``)."""
 
 
 # ---------------------------------------------------------------------------------------------
@@ -431,19 +421,6 @@ def _craft_params(cfg: EnvConfig):
     return (ref70 if cfg.craft == "ref70" else ref70_canard)(sensors=sens)
 
 
-@njit(cache=True, nogil=True)
-def _foil_depth_kernel(diag, cols, count):
-    """(n, 3) mean of diag[:, cols[k, :count[k]]] per foil k, summed from 0.0 in column order."""
-    out = np.zeros((diag.shape[0], 3))
-    for i in range(diag.shape[0]):
-        for k in range(3):
-            acc = 0.0
-            for m in range(count[k]):
-                acc = acc + diag[i, cols[k, m]]
-            out[i, k] = acc / max(1, count[k])
-    return out
-
-
 class Batch:
     """State and dynamics of n craft: the MDP shared by every env class.
 
@@ -491,12 +468,12 @@ class Batch:
         self.acs_state: np.ndarray | None = None
         self.episodes: list[Episode | None] = [None] * n
         self.sn_speed = np.zeros(n)
+        self._wv = weight_vector(cfg.reward_weights)
+        self._no_noise = np.zeros((0, N_SENS))
+        self._max_steps = 0 if cfg.max_episode_steps is None else int(cfg.max_episode_steps)
+        self._last_info = (np.zeros((N_FLOAT, n)), np.zeros((N_FLAG, n), dtype=bool))
 
     # ---- helpers -------------------------------------------------------------------------
-
-    def _foil_depth(self, diag: np.ndarray) -> np.ndarray:
-        """(n, 3) mean strip submergence of each foil [m] (explicit sums: identical for any batch size)."""
-        return _foil_depth_kernel(np.ascontiguousarray(diag, dtype=float), self._foil_cols, self._foil_count)
 
     def trim_at(self, speed: float) -> tuple[TrimResult, float]:
         """Trim at ``speed`` [m/s] (cached) and the calm-water bow-height reading there [m]."""
@@ -535,11 +512,27 @@ class Batch:
                         wave_height=ep.wave_height, wave_length=ep.wave_length, dt=cfg.physics_dt, n=1,
                         n_components=cfg.n_components)
 
-    def _noisy(self, clean: np.ndarray, rows: np.ndarray | slice) -> np.ndarray:
+    def _noise(self, rows: np.ndarray | slice) -> np.ndarray:
+        """(m, 11) additive sensor noise of the rows at their current step, or (0, 11) without noise."""
         if not self.cfg.sensor_noise:
-            return clean.copy()
-        z = counter_normal(self.noise_key[rows], self.steps[rows], N_SENS)
-        return clean + z * self.noise_rms
+            return self._no_noise
+        return counter_normal(self.noise_key[rows], self.steps[rows], N_SENS) * self.noise_rms
+
+    def _post(self, rows, diag, x, aux, u, u_prev, t, bad, reset):
+        """Run :func:`~hydrofoil_env.envs.step_kernel.post_step` on the given rows (all: ``slice(None)``)."""
+        m = diag.shape[0]
+        measured = np.empty((m, N_SENS))
+        obs = np.empty((m, spaces.N_OBS), dtype=np.float32)
+        reward = np.zeros(m)
+        terminated = np.zeros(m, dtype=bool)
+        truncated = np.zeros(m, dtype=bool)
+        fb = np.empty((N_FLOAT, m))
+        bb = np.empty((N_FLAG, m), dtype=bool)
+        post_step(diag, x, aux, u, u_prev, self._noise(rows), self.h_set[rows], self.v_set[rows], self.theta0[rows],
+                  self.psi_ref[rows], self.sn_speed[rows], self.steps[rows], t, bad, self._max_steps,
+                  self.sea.table_mode, reset, self.scales, self.limits, self._wv, self.weight, self._foil_cols,
+                  self._foil_count, measured, obs, reward, terminated, truncated, fb, bb)
+        return measured, obs, reward, terminated, truncated, fb, bb
 
     # ---- reset ---------------------------------------------------------------------------
 
@@ -575,15 +568,12 @@ class Batch:
                 self.acs_state = np.zeros((self.n, s0.shape[1]))
             self.acs_state[rows] = s0
         st = CoreState(self.x[rows], self.aux[rows])
-        _, diag = evaluate(self.model, st, self.u[rows], self.sea.rows_view(rows), self.time[rows],
-                           zeta_bound=self.sea.zb[rows])
-        clean = diag[:, D_SENS:D_SENS + N_SENS]
-        self.measured[rows] = self._noisy(clean, rows)
-        obs = spaces.observe(self.measured[rows], self.x[rows], self.h_set[rows], self.v_set[rows],
-                             self.psi_ref[rows], self.scales)
-        z = np.zeros(rows.size, dtype=bool)
-        info = self._physical_info(rows, self.x[rows], self.aux[rows], diag, z, z, z, z, z, np.ones(rows.size, bool))
-        return obs, info
+        t = self.time[rows]
+        _, diag = evaluate(self.model, st, self.u[rows], self.sea.rows_view(rows), t, zeta_bound=self.sea.zb[rows])
+        measured, obs, _, _, _, fb, bb = self._post(rows, diag, st.x, st.aux, self.u[rows], self.u[rows], t,
+                                                     np.zeros(rows.size, dtype=bool), True)
+        self.measured[rows] = measured
+        return obs, info_views(fb, bb, INFO_KEYS)
 
     # ---- step ----------------------------------------------------------------------------
 
@@ -607,91 +597,49 @@ class Batch:
 
         Returns:
             (obs (n, 16) float32, reward (n,), terminated (n,), truncated (n,), info dict of (n, ...) arrays
-            with the reward terms and ``INFO_KEYS``).
+            with ``INFO_KEYS`` and the reward terms, ``STEP_INFO_KEYS`` in order).
+        """
+        out = self.step_arrays(action)
+        return (*out, self.info())
+
+    def info(self) -> dict[str, np.ndarray]:
+        """The ``info`` dict of the last :meth:`step_arrays` ((n, ...) views of its buffers)."""
+        return info_views(*self._last_info, STEP_INFO_KEYS)
+
+    def info_row(self, i: int) -> dict:
+        """Row i of :meth:`info` (NumPy scalars and small views), built without the batch dict."""
+        return info_row(*self._last_info, STEP_INFO_KEYS, i)
+
+    def step_arrays(self, action: np.ndarray):
+        """:meth:`step` without building the info dict (see :meth:`info`, :meth:`info_row`).
+
+        Returns:
+            (obs (n, 16) float32, reward (n,), terminated (n,), truncated (n,)).
         """
         cfg = self.cfg
         u = self.command(action)
         u_prev = self.u
-        t0 = self.time
+        t0 = (self.steps * cfg.n_substeps) * cfg.physics_dt
         self.sea.ensure(t0, cfg.dt)
-        t1 = ((self.steps + 1) * cfg.n_substeps) * cfg.physics_dt  # = self.time after this step
+        steps = self.steps + 1
+        t1 = (steps * cfg.n_substeps) * cfg.physics_dt  # = self.time after this step
         # one kernel call: the substeps and the sensors/diagnostics at the new instant
-        st, diag = advance(self.model, CoreState(self.x, self.aux), u, self.sea.view, t0, cfg.physics_dt,
-                           cfg.n_substeps, zeta_bound=self.sea.zb, validate=False, sea_sampling=cfg.sea_sampling,
-                           final_diag=True, t_final=t1)
-        bad = ~np.isfinite(st.x).all(axis=1)
-        x = st.x
+        x = self.x.copy()
+        aux = self.aux.copy()
+        diag = advance_final(self.model, x, aux, u, self.sea.view, t0, cfg.physics_dt, cfg.n_substeps, self.sea.zb,
+                             t1, sea_sampling=cfg.sea_sampling)
+        bad = ~np.isfinite(x).all(axis=1)
         if bad.any():  # keep the last finite state for these rows; they terminate below
-            x = x.copy()
             x[bad] = self.x[bad]
             rows = np.flatnonzero(bad)
-            _, diag[rows] = evaluate(self.model, CoreState(x[rows], st.aux[rows]), u[rows],
-                                     self.sea.rows_view(rows), t1[rows], zeta_bound=self.sea.zb[rows])
+            _, diag[rows] = evaluate(self.model, CoreState(x[rows], aux[rows]), u[rows], self.sea.rows_view(rows),
+                                     t1[rows], zeta_bound=self.sea.zb[rows])
         self.x = x
-        self.aux = st.aux
+        self.aux = aux
         self.u = u
-        self.steps = self.steps + 1
-        clean = diag[:, D_SENS:D_SENS + N_SENS]
-        self.measured = self._noisy(clean, slice(None))
-        obs = spaces.observe(self.measured, self.x, self.h_set, self.v_set, self.psi_ref, self.scales)
-
-        roll = self.x[:, IPHI]
-        pitch = self.x[:, ITHETA]
-        depth = self._foil_depth(diag)
-        capsize = (np.abs(roll) > MAX_ROLL) | (np.abs(pitch - self.theta0) > MAX_PITCH)
-        hull_slam = (diag[:, D_KEEL_CLEAR] < -MAX_KEEL_IMMERSION) | (
-            np.abs(diag[:, D_TAU_HULL + 2]) > MAX_HULL_LOAD * self.weight)
-        flight_lost = (self.x[:, IU] < MIN_SPEED_FRACTION * self.v_set) | (depth.min(axis=1) < MIN_FOIL_DEPTH)
-        terminated = capsize | hull_slam | flight_lost | bad
-        sea_valid = np.ones(self.n, dtype=bool)
-        if self.sea.table_mode:
-            dpsi = (self.x[:, IPSI] - self.psi_ref + np.pi) % (2.0 * np.pi) - np.pi
-            sea_valid = (np.abs(self.x[:, IU] - self.sn_speed) <= SHAPED_NOISE_SPEED_TOL) & (
-                np.abs(dpsi) <= SHAPED_NOISE_HEADING_TOL)
-        truncated = ~sea_valid  # both flags may be set on one step, as with Gymnasium's TimeLimit
-        if cfg.max_episode_steps is not None:
-            truncated = truncated | (self.steps >= cfg.max_episode_steps)
-
-        h_err = clean[:, SENSOR_NAMES.index("bow_height")] - self.h_set
-        n_broach = (self.aux[:, A_BROACH_NOW:A_BROACH_NOW + 3] > 0.5).sum(axis=1)
-        hull = self.aux[:, A_HULL_NOW] > 0.5
-        terms = reward_terms(cfg.reward_weights, az_steering=clean[:, SENSOR_NAMES.index("az_steering")],
-                             height_error=h_err, roll=roll, pitch_dev=pitch - self.theta0, surfaces=u[:, :4],
-                             surfaces_prev=u_prev[:, :4], limits=self.limits, n_broached=n_broach,
-                             hull_contact=hull, terminated=terminated)
-        reward = np.zeros(self.n)
-        for k in REWARD_TERMS:
-            reward = reward + terms[k]
-        if not np.isfinite(reward).all():
-            reward = np.nan_to_num(reward, nan=-cfg.reward_weights.crash, posinf=0.0, neginf=-1e6)
-        info = self._physical_info(slice(None), self.x, self.aux, diag, capsize, hull_slam, flight_lost, bad,
-                                   terminated, sea_valid, depth=depth, t=t1)
-        info.update(terms)
-        return obs, reward, terminated, truncated, info
-
-    def _physical_info(self, rows, x, aux, diag, capsize, hull_slam, flight_lost, bad, crash, sea_valid, *,
-                       depth=None, t=None) -> dict[str, np.ndarray]:
-        clean = diag[:, D_SENS:D_SENS + N_SENS]
-        if depth is None:
-            depth = self._foil_depth(diag)
-        return {
-            "az_steering": clean[:, SENSOR_NAMES.index("az_steering")].copy(),
-            "roll": x[:, IPHI].copy(),
-            "pitch": x[:, ITHETA].copy(),
-            "bow_height": clean[:, SENSOR_NAMES.index("bow_height")].copy(),
-            "height_error": clean[:, SENSOR_NAMES.index("bow_height")] - self.h_set[rows],
-            "speed": clean[:, SENSOR_NAMES.index("speed")].copy(),
-            "heading_error": (x[:, IPSI] - self.psi_ref[rows] + np.pi) % (2.0 * np.pi) - np.pi,
-            "foil_submergence": depth,
-            "keel_clearance": diag[:, D_KEEL_CLEAR].copy(),
-            "broached": aux[:, A_BROACH_NOW:A_BROACH_NOW + 3] > 0.5,
-            "hull_contact": aux[:, A_HULL_NOW] > 0.5,
-            "saturated": aux[:, A_SAT_NOW:A_SAT_NOW + 4] > 0.5,
-            "crash": np.asarray(crash, dtype=bool),
-            "capsize": np.asarray(capsize, dtype=bool),
-            "hull_slam": np.asarray(hull_slam, dtype=bool),
-            "flight_lost": np.asarray(flight_lost, dtype=bool),
-            "numerical_failure": np.asarray(bad, dtype=bool),
-            "sea_valid": np.asarray(sea_valid, dtype=bool),
-            "time": (self.time[rows] if t is None else t).copy(),
-        }
+        self.steps = steps
+        measured, obs, reward, terminated, truncated, fb, bb = self._post(slice(None), diag, x, aux, u, u_prev, t1,
+                                                                          bad, False)
+        self.measured = measured
+        self._last_info = (fb, bb)
+        return obs, reward, terminated, truncated

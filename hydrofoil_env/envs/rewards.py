@@ -31,10 +31,11 @@ import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from ..validation import check_range
 
-__all__ = ["REWARD_TERMS", "RewardWeights", "make_weights", "reward_terms"]
+__all__ = ["REWARD_TERMS", "RewardWeights", "make_weights", "reward_terms", "reward_terms_row", "weight_vector"]
 
 REWARD_TERMS = ("reward_alive", "reward_comfort", "reward_height", "reward_attitude", "reward_ctrl",
                 "reward_ctrl_rate", "reward_broach", "reward_hull", "reward_crash")
@@ -99,10 +100,65 @@ def make_weights(weights: RewardWeights | dict | None) -> RewardWeights:
     return RewardWeights(**weights)
 
 
+def weight_vector(w: RewardWeights) -> np.ndarray:
+    """The weights and scales as a float array in :class:`RewardWeights` field order (for the kernels)."""
+    return np.array([getattr(w, f.name) for f in dataclasses.fields(RewardWeights)], dtype=float)
+
+
+# indices into weight_vector()
+(_ALIVE, _COMFORT, _HEIGHT, _ATTITUDE, _CTRL, _CTRL_RATE, _BROACH, _HULL, _CRASH, _ACC, _HEIGHT_S, _ROLL_S,
+ _PITCH_S) = range(13)
+
+
+@njit(inline="always")
+def reward_terms_row(wv, az_steering, height_error, roll, pitch_dev, surf, surf_prev, limits, n_broached,
+                     hull_contact, terminated, out):
+    """The reward terms of one craft into ``out`` (9,) in ``REWARD_TERMS`` order; returns their sum.
+
+    Arguments as :func:`reward_terms` for one craft (``surf``, ``surf_prev``: (4,) [rad]), ``wv``
+    from :func:`weight_vector`.
+    """
+    ctrl = 0.0
+    rate = 0.0
+    for j in range(4):
+        a = surf[j] / limits[j]
+        ctrl += a * a
+        b = (surf[j] - surf_prev[j]) / limits[j]
+        rate += b * b
+    az = az_steering / wv[_ACC]
+    he = height_error / wv[_HEIGHT_S]
+    ro = roll / wv[_ROLL_S]
+    pi = pitch_dev / wv[_PITCH_S]
+    out[0] = wv[_ALIVE]
+    out[1] = -wv[_COMFORT] * (az * az)
+    out[2] = -wv[_HEIGHT] * (he * he)
+    out[3] = -wv[_ATTITUDE] * (ro * ro + pi * pi)
+    out[4] = -wv[_CTRL] * (ctrl / 4.0)
+    out[5] = -wv[_CTRL_RATE] * (rate / 4.0)
+    out[6] = -wv[_BROACH] * float(n_broached)
+    out[7] = -wv[_HULL] * (1.0 if hull_contact else 0.0)
+    out[8] = -wv[_CRASH] * (1.0 if terminated else 0.0)
+    total = 0.0
+    for k in range(9):
+        total = total + out[k]
+    return total
+
+
+@njit(cache=True, nogil=True)
+def _reward_terms_batch(wv, az, he, roll, pitch_dev, surf, surf_prev, limits, n_broached, hull, term):
+    out = np.empty((az.shape[0], 9))
+    for i in range(az.shape[0]):
+        reward_terms_row(wv, az[i], he[i], roll[i], pitch_dev[i], surf[i], surf_prev[i], limits, n_broached[i],
+                         hull[i], term[i], out[i])
+    return out
+
+
 def reward_terms(w: RewardWeights, *, az_steering: np.ndarray, height_error: np.ndarray, roll: np.ndarray,
                  pitch_dev: np.ndarray, surfaces: np.ndarray, surfaces_prev: np.ndarray, limits: np.ndarray,
                  n_broached: np.ndarray, hull_contact: np.ndarray, terminated: np.ndarray) -> dict[str, np.ndarray]:
     """The reward terms of n craft (each (n,) float64); their sum is the reward.
+
+    The environment computes them in its fused step kernel with the same :func:`reward_terms_row`.
 
     Args:
         w: Weights.
@@ -117,15 +173,8 @@ def reward_terms(w: RewardWeights, *, az_steering: np.ndarray, height_error: np.
         hull_contact: (n,) hull contact now (bool).
         terminated: (n,) the episode ends on a crash this step (bool).
     """
-    n = az_steering.shape[0]
-    return {
-        "reward_alive": np.full(n, w.alive),
-        "reward_comfort": -w.comfort * (az_steering / w.acc_scale) ** 2,
-        "reward_height": -w.height * (height_error / w.height_scale) ** 2,
-        "reward_attitude": -w.attitude * ((roll / w.roll_scale) ** 2 + (pitch_dev / w.pitch_scale) ** 2),
-        "reward_ctrl": -w.ctrl * ((surfaces / limits) ** 2).mean(axis=1),
-        "reward_ctrl_rate": -w.ctrl_rate * (((surfaces - surfaces_prev) / limits) ** 2).mean(axis=1),
-        "reward_broach": -w.broach * n_broached.astype(float),
-        "reward_hull": -w.hull * hull_contact.astype(float),
-        "reward_crash": -w.crash * terminated.astype(float),
-    }
+    f = np.ascontiguousarray
+    out = _reward_terms_batch(weight_vector(w), f(az_steering, float), f(height_error, float), f(roll, float),
+                              f(pitch_dev, float), f(surfaces, float), f(surfaces_prev, float), f(limits, float),
+                              f(n_broached, np.int64), f(hull_contact, bool), f(terminated, bool))
+    return {k: out[:, j].copy() for j, k in enumerate(REWARD_TERMS)}

@@ -16,6 +16,7 @@ from typing import NamedTuple
 
 import numpy as np
 from gymnasium import spaces
+from numba import njit
 
 from ..craft.layout import I_DELTA, IPSI, N_SENS, SENSOR_NAMES
 from ..craft.model import CraftModel
@@ -33,7 +34,9 @@ __all__ = [
     "obs_scales",
     "observation_space",
     "observe",
+    "observe_row",
     "validate_action",
+    "wrap_angle",
 ]
 
 
@@ -130,9 +133,45 @@ def action_to_surfaces(action: np.ndarray, limits: np.ndarray, scale: float = 1.
     return action * (scale * limits)
 
 
+@njit(inline="always")
+def wrap_angle(a):
+    """Angle wrapped to [-pi, pi) [rad] (``(a + pi) % 2 pi - pi``, Python/NumPy modulo)."""
+    return (a + np.pi) % (2.0 * np.pi) - np.pi
+
+
+@njit(inline="always")
+def observe_row(measured, x, setpoint_height, setpoint_speed, psi_ref, scales, out):
+    """Scaled observation of one craft into ``out`` (16,) float32 (see :func:`observe`)."""
+    for c in range(N_OBS):
+        if c < 9:
+            raw = measured[c]
+        elif c == 9:
+            raw = measured[_I_BOW] - setpoint_height
+        elif c == 10:
+            raw = measured[_I_SPEED] - setpoint_speed
+        elif c == 11:
+            raw = wrap_angle(x[IPSI] - psi_ref)
+        else:
+            raw = x[I_DELTA + c - 12]
+        v = raw / scales[c]
+        if v != v:  # NaN (a non-finite reading) -> 0; +-inf are clipped below
+            v = 0.0
+        out[c] = min(max(v, -OBS_BOUND), OBS_BOUND)
+
+
+@njit(cache=True, nogil=True)
+def _observe_batch(measured, x, setpoint_height, setpoint_speed, psi_ref, scales):
+    out = np.empty((measured.shape[0], N_OBS), dtype=np.float32)
+    for i in range(measured.shape[0]):
+        observe_row(measured[i], x[i], setpoint_height[i], setpoint_speed[i], psi_ref[i], scales, out[i])
+    return out
+
+
 def observe(measured: np.ndarray, x: np.ndarray, setpoint_height: np.ndarray, setpoint_speed: np.ndarray,
             psi_ref: np.ndarray, scales: np.ndarray) -> np.ndarray:
-    """Scaled float32 observations (n, 16).
+    """Scaled float32 observations (n, 16): ``(raw - offset) / scale``, NaN -> 0, clipped to +-OBS_BOUND.
+
+    The environment's fused step kernel uses the same :func:`observe_row`.
 
     Args:
         measured: (n, 11) measured sensor readings (``SENSOR_NAMES``) [SI].
@@ -142,14 +181,6 @@ def observe(measured: np.ndarray, x: np.ndarray, setpoint_height: np.ndarray, se
         psi_ref: (n,) reference heading [rad].
         scales: (16,) from :func:`obs_scales`.
     """
-    n = measured.shape[0]
-    raw = np.empty((n, N_OBS))
-    raw[:, :9] = measured[:, :9]
-    raw[:, 9] = measured[:, _I_BOW] - setpoint_height
-    raw[:, 10] = measured[:, _I_SPEED] - setpoint_speed
-    raw[:, 11] = (x[:, IPSI] - psi_ref + np.pi) % (2.0 * np.pi) - np.pi
-    raw[:, 12:16] = x[:, I_DELTA:I_DELTA + 4]
-    obs = raw / scales
-    if not np.isfinite(obs).all():
-        obs = np.nan_to_num(obs, nan=0.0)
-    return np.clip(obs, -OBS_BOUND, OBS_BOUND).astype(np.float32)
+    f = np.ascontiguousarray
+    return _observe_batch(f(measured, float), f(x, float), f(setpoint_height, float), f(setpoint_speed, float),
+                          f(psi_ref, float), f(scales, float))

@@ -66,7 +66,7 @@ from .state import CoreState, layout, validate_command, validate_state
 
 _CPUS = os.cpu_count() or 1  # os.cpu_count() costs ~6 us per call
 
-__all__ = ["PHYSICS_DT", "SEA_SAMPLINGS", "advance", "evaluate", "sea_bound", "step"]
+__all__ = ["PHYSICS_DT", "SEA_SAMPLINGS", "advance", "advance_final", "evaluate", "sea_bound", "step"]
 
 PHYSICS_DT = 0.025
 """The default physics (RK4) step [s] of ``simulate``, the environment and ``hydrofoil-eval``.
@@ -262,10 +262,29 @@ def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, r
                         rec_x[a:b], rec_aux[a:b], rec_diag[a:b], record, held, final, t_fin[a:b], fin_xdot[a:b],
                         fin_diag[a:b], lines)
 
-    with ThreadPoolExecutor(max_workers=workers) as pool:
-        futures = [pool.submit(chunk, int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]
-        for f in futures:
-            f.result()
+    pool = _pool(workers)
+    futures = [pool.submit(chunk, int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]
+    for f in futures:
+        f.result()
+
+
+_POOL: list = []  # [(workers, ThreadPoolExecutor)]: one persistent pool (thread start-up is ~0.1 ms per call)
+
+
+def _pool(workers: int) -> ThreadPoolExecutor:
+    if not _POOL or _POOL[0][0] < workers:
+        if _POOL:
+            _POOL.pop()[1].shutdown(wait=False)
+        _POOL.append((workers, ThreadPoolExecutor(max_workers=workers, thread_name_prefix="hydrofoil-core")))
+    return _POOL[0][1]
+
+
+def _forget_pool() -> None:
+    """After a fork the pool's threads do not exist in the child: start a new pool there."""
+    _POOL.clear()
+
+
+os.register_at_fork(after_in_child=_forget_pool)
 
 
 def _writeable(sea: SeaView) -> SeaView:
@@ -392,6 +411,28 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
     if final_diag:
         out = (*out, fin_diag)
     return out if len(out) > 1 else new
+
+
+def advance_final(model: CraftModel, x: np.ndarray, aux: np.ndarray, u: np.ndarray, sea: SeaView, t: np.ndarray,
+                  dt: float, n_steps: int, zeta_bound: np.ndarray, t_final: np.ndarray, *,
+                  sea_sampling: str = "step") -> np.ndarray:
+    """Trusted in-place form of ``advance(..., validate=False, final_diag=True)`` for inner loops.
+
+    The caller guarantees what :func:`advance` would check or copy: ``x`` (n, NX), ``aux`` (n, NA),
+    ``u`` (n, 5), ``t``, ``t_final`` and ``zeta_bound`` (n,) are C-contiguous float64 and finite,
+    and ``sea`` is a C-contiguous writeable view for n craft. ``x`` and ``aux`` are advanced in
+    place (the same kernel call as ``advance``, so the results are bit-identical to it).
+
+    Returns:
+        (n, ND) diagnostics of the end state at ``t_final``.
+    """
+    n = x.shape[0]
+    fin_xdot = np.empty((n, x.shape[1]))
+    fin_diag = np.empty((n, layout(model).n_diag))
+    e = np.empty((n, 0, 0))
+    _run(model, sea, x, u, aux, t, float(dt), int(n_steps), zeta_bound, e, e, e, False, None, _held(sea_sampling),
+         True, t_final, fin_xdot, fin_diag)
+    return fin_diag
 
 
 def step(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaView, t: float | np.ndarray,

@@ -1,0 +1,215 @@
+"""The fused per-agent-step post-processing of the environment: one numba call for n craft.
+
+From the core's end-of-step diagnostics it computes, per craft, the measured sensors, the
+observation (:func:`~hydrofoil_env.envs.spaces.observe_row`), the foil submergence, the episode
+end (crash conditions, shaped-noise validity, time limit), the reward terms
+(:func:`~hydrofoil_env.envs.rewards.reward_terms_row`) and every ``info`` quantity, into
+preallocated arrays. ``info`` values live in two buffers, floats (NF, n) and flags (NB, n), one
+row per scalar (three rows for ``foil_submergence``, ...); :func:`info_views` turns them into the
+dict of (n, ...) arrays, :func:`info_row` into one craft's dict.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from ..constants import DEG
+from ..craft.layout import (
+    A_BROACH_NOW,
+    A_HULL_NOW,
+    A_SAT_NOW,
+    D_KEEL_CLEAR,
+    D_SENS,
+    D_TAU_HULL,
+    IPHI,
+    IPSI,
+    ITHETA,
+    IU,
+    N_SENS,
+    SENSOR_NAMES,
+)
+from .rewards import REWARD_TERMS, reward_terms_row
+from .spaces import observe_row, wrap_angle
+
+__all__ = ["FLAG_FIELDS", "FLOAT_FIELDS", "MAX_HULL_LOAD", "MAX_KEEL_IMMERSION", "MAX_PITCH", "MAX_ROLL",
+           "MIN_FOIL_DEPTH", "MIN_SPEED_FRACTION", "SHAPED_NOISE_HEADING_TOL", "SHAPED_NOISE_SPEED_TOL", "info_row",
+           "info_views", "post_step"]
+
+# Episode end (crash) thresholds.
+MAX_ROLL = 30.0 * DEG
+"""Capsize: |roll| beyond this [rad]."""
+MAX_PITCH = 15.0 * DEG
+"""Capsize (pitch-pole): |pitch| beyond this [rad]."""
+MAX_KEEL_IMMERSION = 0.5
+"""Hull slam: keel more than this below the local surface [m]."""
+MAX_HULL_LOAD = 1.0
+"""Hull slam: vertical hull-contact force beyond this fraction of the weight [-]."""
+MIN_SPEED_FRACTION = 0.6
+"""Loss of foilborne flight: speed below this fraction of the set-point [-]."""
+MIN_FOIL_DEPTH = -0.25
+"""Loss of foilborne flight: a foil's mean submergence below this (foil clear of the water) [m]."""
+SHAPED_NOISE_SPEED_TOL = 0.5
+"""Shaped-noise validity (as ``ShapedNoiseSea.check_motion``'s default): |speed - fitted| [m/s]."""
+SHAPED_NOISE_HEADING_TOL = 5.0 * DEG
+"""Shaped-noise validity (as ``ShapedNoiseSea.check_motion``'s default): |course change| [rad]."""
+
+_AZ = SENSOR_NAMES.index("az_steering")
+_BOW = SENSOR_NAMES.index("bow_height")
+_SPEED = SENSOR_NAMES.index("speed")
+
+FLOAT_FIELDS = (("az_steering", 1), ("roll", 1), ("pitch", 1), ("bow_height", 1), ("height_error", 1), ("speed", 1),
+                ("heading_error", 1), ("keel_clearance", 1), ("time", 1), ("foil_submergence", 3),
+                *((k, 1) for k in REWARD_TERMS))
+"""Rows of the float info buffer: (key, width)."""
+FLAG_FIELDS = (("crash", 1), ("capsize", 1), ("hull_slam", 1), ("flight_lost", 1), ("numerical_failure", 1),
+               ("sea_valid", 1), ("hull_contact", 1), ("broached", 3), ("saturated", 4))
+"""Rows of the flag info buffer: (key, width)."""
+N_FLOAT = sum(w for _, w in FLOAT_FIELDS)
+N_FLAG = sum(w for _, w in FLAG_FIELDS)
+_F_DEPTH = 9
+_F_TERMS = 12
+assert FLOAT_FIELDS[_F_DEPTH][0] == "foil_submergence" and FLOAT_FIELDS[10][0] == REWARD_TERMS[0]
+
+
+def _rows(fields) -> dict[str, tuple[int, int]]:
+    out, r = {}, 0
+    for k, w in fields:
+        out[k] = (r, w)
+        r += w
+    return out
+
+
+_FLOAT_ROWS = _rows(FLOAT_FIELDS)
+_FLAG_ROWS = _rows(FLAG_FIELDS)
+
+
+@njit(cache=True, nogil=True)
+def post_step(diag, x, aux, u, u_prev, noise, h_set, v_set, theta0, psi_ref, sn_speed, steps, t, bad, max_steps,
+              table_mode, reset, scales, limits, wv, weight, foil_cols, foil_count, measured, obs, reward,
+              terminated, truncated, fb, bb):
+    """Everything an agent step returns besides the physics, for n craft, into the output arrays.
+
+    Args:
+        diag: (n, ND) core diagnostics at the new instant.
+        x, aux: (n, NX), (n, NA) core state and flags at the new instant.
+        u, u_prev: (n, 5) command of this and of the previous step [rad, -].
+        noise: (n, 11) additive sensor noise, or (0, 11) for none.
+        h_set, v_set, theta0, psi_ref, sn_speed: (n,) set-points, trim pitch, reference heading,
+            shaped-noise fitted speed [m, m/s, rad, rad, m/s].
+        steps: (n,) agent steps taken in the episode; t: (n,) time [s]; bad: (n,) non-finite state.
+        max_steps: Episode length [steps] (0 = none); table_mode: shaped-noise sea (validity check).
+        reset: The instant is an episode start (no crash, valid sea, no reward).
+        scales, limits: (16,) observation scales, (4,) actuator limits [rad].
+        wv: Reward weights (:func:`~hydrofoil_env.envs.rewards.weight_vector`); weight: m g [N].
+        foil_cols, foil_count: strip-submergence diag columns of each foil, and their number.
+        measured: (n, 11) output measured sensors; obs: (n, 16) float32 output observation.
+        reward, terminated, truncated: (n,) outputs (not written when ``reset``).
+        fb, bb: (N_FLOAT, n) float and (N_FLAG, n) bool info buffers (``FLOAT_FIELDS``, ``FLAG_FIELDS``).
+    """
+    n = diag.shape[0]
+    has_noise = noise.shape[0] > 0
+    for i in range(n):
+        for c in range(N_SENS):
+            measured[i, c] = diag[i, D_SENS + c] + noise[i, c] if has_noise else diag[i, D_SENS + c]
+        observe_row(measured[i], x[i], h_set[i], v_set[i], psi_ref[i], scales, obs[i])
+        roll = x[i, IPHI]
+        pitch = x[i, ITHETA]
+        dmin = np.inf
+        nan_depth = False
+        for k in range(3):
+            acc = 0.0
+            for m in range(foil_count[k]):
+                acc = acc + diag[i, foil_cols[k, m]]
+            d = acc / max(1, foil_count[k])
+            fb[_F_DEPTH + k, i] = d
+            if d != d:
+                nan_depth = True
+            elif d < dmin:
+                dmin = d
+        dpsi = wrap_angle(x[i, IPSI] - psi_ref[i])
+        az = diag[i, D_SENS + _AZ]
+        bow = diag[i, D_SENS + _BOW]
+        hull = aux[i, A_HULL_NOW] > 0.5
+        n_broach = 0
+        for f in range(3):
+            b = aux[i, A_BROACH_NOW + f] > 0.5
+            bb[7 + f, i] = b
+            n_broach += 1 if b else 0
+        for a in range(4):
+            bb[10 + a, i] = aux[i, A_SAT_NOW + a] > 0.5
+        bb[6, i] = hull
+        capsize = False
+        hull_slam = False
+        flight_lost = False
+        term = False
+        sea_valid = True
+        if not reset:
+            capsize = abs(roll) > MAX_ROLL or abs(pitch - theta0[i]) > MAX_PITCH
+            hull_slam = diag[i, D_KEEL_CLEAR] < -MAX_KEEL_IMMERSION or abs(diag[i, D_TAU_HULL + 2]) > \
+                MAX_HULL_LOAD * weight
+            flight_lost = x[i, IU] < MIN_SPEED_FRACTION * v_set[i] or (not nan_depth and dmin < MIN_FOIL_DEPTH)
+            term = capsize or hull_slam or flight_lost or bad[i]
+            if table_mode:
+                sea_valid = abs(x[i, IU] - sn_speed[i]) <= SHAPED_NOISE_SPEED_TOL and \
+                    abs(dpsi) <= SHAPED_NOISE_HEADING_TOL
+            terminated[i] = term
+            truncated[i] = (not sea_valid) or (max_steps > 0 and steps[i] >= max_steps)
+            r = reward_terms_row(wv, az, bow - h_set[i], roll, pitch - theta0[i], u[i, :4], u_prev[i, :4], limits,
+                                 n_broach, hull, term, fb[_F_TERMS:, i])
+            if r != r:
+                r = -wv[8]
+            elif r == np.inf:
+                r = 0.0
+            elif r == -np.inf:
+                r = -1e6
+            reward[i] = r
+        bb[0, i] = term
+        bb[1, i] = capsize
+        bb[2, i] = hull_slam
+        bb[3, i] = flight_lost
+        bb[4, i] = bad[i]
+        bb[5, i] = sea_valid
+        fb[0, i] = az
+        fb[1, i] = roll
+        fb[2, i] = pitch
+        fb[3, i] = bow
+        fb[4, i] = bow - h_set[i]
+        fb[5, i] = diag[i, D_SENS + _SPEED]
+        fb[6, i] = dpsi
+        fb[7, i] = diag[i, D_KEEL_CLEAR]
+        fb[8, i] = t[i]
+
+
+def info_views(fb: np.ndarray, bb: np.ndarray, keys: tuple[str, ...]) -> dict[str, np.ndarray]:
+    """The info dict of n craft: (n,) or (n, w) views of the buffers, in ``keys`` order."""
+    out: dict[str, np.ndarray] = {}
+    for k in keys:
+        buf, rows = (fb, _FLOAT_ROWS) if k in _FLOAT_ROWS else (bb, _FLAG_ROWS)
+        r, w = rows[k]
+        out[k] = buf[r] if w == 1 else buf[r:r + w].T
+    return out
+
+
+_ROW_PLANS: dict[tuple[str, ...], tuple] = {}
+
+
+def _row_plan(keys: tuple[str, ...]) -> tuple:
+    plan = _ROW_PLANS.get(keys)
+    if plan is None:
+        plan = tuple((k, k in _FLOAT_ROWS, *(_FLOAT_ROWS.get(k) or _FLAG_ROWS[k])) for k in keys)
+        _ROW_PLANS[keys] = plan
+    return plan
+
+
+def info_row(fb: np.ndarray, bb: np.ndarray, keys: tuple[str, ...], i: int) -> dict:
+    """The info dict of craft i: the i-th entries of :func:`info_views` (NumPy scalars, (w,) views)."""
+    fcol = list(fb[:, i])  # NumPy scalars, as indexing the (n,) views gives
+    bcol = list(bb[:, i])
+    out = {}
+    for k, is_float, r, w in _row_plan(keys):
+        if w == 1:
+            out[k] = fcol[r] if is_float else bcol[r]
+        else:
+            out[k] = (fb if is_float else bb)[r:r + w, i]
+    return out
