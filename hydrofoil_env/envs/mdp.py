@@ -59,6 +59,7 @@ from .step_kernel import (  # noqa: F401  (the thresholds are part of this modul
     SHAPED_NOISE_SPEED_TOL,
     info_row,
     info_views,
+    nonfinite_rows,
     post_step,
 )
 
@@ -628,8 +629,8 @@ class Batch:
         aux = self.aux.copy()
         diag = advance_final(self.model, x, aux, u, self.sea.view, t0, cfg.physics_dt, cfg.n_substeps, self.sea.zb,
                              t1, sea_sampling=cfg.sea_sampling)
-        bad = ~np.isfinite(x).all(axis=1)
-        if bad.any():  # keep the last finite state for these rows; they terminate below
+        bad, any_bad = nonfinite_rows(x)
+        if any_bad:  # keep the last finite state for these rows; they terminate below
             x[bad] = self.x[bad]
             rows = np.flatnonzero(bad)
             _, diag[rows] = evaluate(self.model, CoreState(x[rows], aux[rows]), u[rows], self.sea.rows_view(rows),

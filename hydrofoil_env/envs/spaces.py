@@ -119,13 +119,26 @@ def validate_action(action: object, n: int | None) -> np.ndarray:
     want = (4,) if n is None else (n, 4)
     if a.shape != want:
         raise ValueError(f"action must have shape {want}, got {a.shape}")
-    a2 = a.reshape(-1, 4)
-    bad = ~np.isfinite(a2)
-    if bad.any():
-        i, j = np.argwhere(bad)[0]
+    a2 = np.ascontiguousarray(a.reshape(-1, 4))
+    out, first_bad = _clip_to_box(a2)
+    if first_bad >= 0:
+        i, j = divmod(int(first_bad), 4)
         where = f"[{j}]" if n is None else f"[{i}, {j}]"
         raise ValueError(f"action{where} ({ACTION_NAMES[j]}) must be finite, got {a2[i, j]!r}")
-    return np.clip(a2, -1.0, 1.0)
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _clip_to_box(a):
+    """(a clipped to [-1, 1], flat index of the first non-finite entry or -1)."""
+    out = np.empty_like(a)
+    for i in range(a.shape[0]):
+        for j in range(a.shape[1]):
+            v = a[i, j]
+            if not np.isfinite(v):
+                return out, i * a.shape[1] + j
+            out[i, j] = min(max(v, -1.0), 1.0)
+    return out, -1
 
 
 def action_to_surfaces(action: np.ndarray, limits: np.ndarray, scale: float = 1.0) -> np.ndarray:

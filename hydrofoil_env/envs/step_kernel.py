@@ -34,7 +34,7 @@ from .spaces import observe_row, wrap_angle
 
 __all__ = ["FLAG_FIELDS", "FLOAT_FIELDS", "MAX_HULL_LOAD", "MAX_KEEL_IMMERSION", "MAX_PITCH", "MAX_ROLL",
            "MIN_FOIL_DEPTH", "MIN_SPEED_FRACTION", "SHAPED_NOISE_HEADING_TOL", "SHAPED_NOISE_SPEED_TOL", "info_row",
-           "info_views", "post_step"]
+           "info_views", "nonfinite_rows", "post_step"]
 
 # Episode end (crash) thresholds.
 MAX_ROLL = 30.0 * DEG
@@ -179,6 +179,20 @@ def post_step(diag, x, aux, u, u_prev, noise, h_set, v_set, theta0, psi_ref, sn_
         fb[6, i] = dpsi
         fb[7, i] = diag[i, D_KEEL_CLEAR]
         fb[8, i] = t[i]
+
+
+@njit(cache=True, nogil=True)
+def nonfinite_rows(x):
+    """((n,) rows of x with a NaN or inf, whether there is any)."""
+    bad = np.zeros(x.shape[0], dtype=np.bool_)
+    found = False
+    for i in range(x.shape[0]):
+        for j in range(x.shape[1]):
+            if not np.isfinite(x[i, j]):
+                bad[i] = True
+                found = True
+                break
+    return bad, found
 
 
 def info_views(fb: np.ndarray, bb: np.ndarray, keys: tuple[str, ...]) -> dict[str, np.ndarray]:

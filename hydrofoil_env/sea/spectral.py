@@ -482,6 +482,9 @@ def _track_kernel(amp, omega, kx, ky, phase, t, x, y, depth, cchi, schi):
     return elev, u, w
 
 
+_EDGE_CACHE: dict[tuple, np.ndarray] = {}
+
+
 def _frozen(a: np.ndarray) -> np.ndarray:
     """A read-only contiguous float copy."""
     out = np.array(a, dtype=float, order="C")
@@ -577,7 +580,21 @@ class SpectralSea:
             object.__setattr__(self, name, _frozen(value) if isinstance(value, np.ndarray) else value)
 
     def _bin_edges(self, n_comp: int) -> np.ndarray:
-        """Bin edges [rad/s] over the band holding ``energy`` of m0 (nominal band for a calm sea)."""
+        """Bin edges [rad/s] over the band holding ``energy`` of m0 (nominal band for a calm sea).
+
+        Cached (read-only) per spectrum, energy, binning and count: ~2 ms per realisation otherwise,
+        which dominated an env reset.
+        """
+        s = self.spectrum
+        key = (s.kind, s.hs, s.tp, s.gamma, repr(s.wind_speed), self.energy, self.binning, n_comp)
+        edges = _EDGE_CACHE.get(key)
+        if edges is None:
+            if len(_EDGE_CACHE) >= 64:
+                _EDGE_CACHE.pop(next(iter(_EDGE_CACHE)))
+            edges = _EDGE_CACHE[key] = _frozen(self._compute_bin_edges(n_comp))
+        return edges
+
+    def _compute_bin_edges(self, n_comp: int) -> np.ndarray:
         spec = self.spectrum
         if spec.hs == 0.0:
             return np.linspace(0.5 * spec.omega_peak, 3.0 * spec.omega_peak, n_comp + 1)

@@ -36,7 +36,7 @@ import numpy as np
 from numba import njit
 
 from ..craft.actuators import servo_saturated
-from ..craft.dynamics import _FAST_ROW_MIN, derivative_inline, hold_context, line_scratch, point_lines
+from ..craft.dynamics import _FAST_ROW_MIN, LineSet, derivative_inline, hold_context, line_scratch, point_lines
 from ..craft.layout import (
     A_BROACH_COUNT,
     A_BROACH_NOW,
@@ -240,6 +240,18 @@ def _advance_serial(model, sea, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, r
                     rec_diag[i], record, held, final, t_fin[i], fin_xdot[i], fin_diag[i], lines)
 
 
+@njit(cache=True, nogil=True)
+def _advance_flat(m, s, ln, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final, t_fin,
+                  fin_xdot, fin_diag):
+    """:func:`_advance_serial` with the model, sea view and line set passed as plain tuples of their fields.
+
+    Numba types a plain tuple of arrays in C but a NamedTuple through Python (~5 us per call for the
+    three), so the Python side passes ``tuple(model)`` etc. and they are rebuilt here.
+    """
+    _advance_serial(CraftModel(*m), SeaView(*s), x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record,
+                    held, final, t_fin, fin_xdot, fin_diag, LineSet(*ln))
+
+
 def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, parallel, held=False,
          final=False, t_fin=None, fin_xdot=None, fin_diag=None) -> None:
     """Run the kernel on all craft, split into one contiguous chunk per core for n >= 16."""
@@ -252,8 +264,8 @@ def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, r
     workers = min(_CPUS, n) if parallel else 1
     lines = point_lines(model)
     if workers < 2:
-        _advance_serial(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final,
-                        t_fin, fin_xdot, fin_diag, lines)
+        _advance_flat(tuple(model), tuple(sea), tuple(lines), x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux,
+                      rec_diag, record, held, final, t_fin, fin_xdot, fin_diag)
         return
     edges = np.linspace(0, n, workers + 1).astype(int)
 
