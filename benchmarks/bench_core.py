@@ -34,7 +34,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from hydrofoil_env.craft import build_model, ref70  # noqa: E402
 from hydrofoil_env.sea.core_view import calm_view  # noqa: E402
-from hydrofoil_env.sim import CoreState, advance, sea_bound, trim  # noqa: E402
+from hydrofoil_env.sim import PHYSICS_DT, CoreState, advance, sea_bound, trim  # noqa: E402
 
 
 def _sea(kind: str, n: int, dt: float, t_end: float, speed: float):
@@ -91,7 +91,7 @@ def main(argv: list[str] | None = None) -> int:
     """Run the benchmark; print a table; optionally write JSON."""
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--json", type=Path, default=None, help="write the rows to this JSON file")
-    ap.add_argument("--dt", type=float, default=0.01, help="physics step [s] (default 0.01 = 100 Hz)")
+    ap.add_argument("--dt", type=float, default=PHYSICS_DT, help=f"physics step [s] (default {PHYSICS_DT:g})")
     ap.add_argument("--seconds", type=float, default=2.0, help="target wall time per row [s]")
     ap.add_argument("--quick", action="store_true", help="10x shorter runs")
     ap.add_argument("--repeat", type=int, default=3, help="timed repetitions per row (the best is kept)")

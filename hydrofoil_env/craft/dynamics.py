@@ -421,9 +421,11 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         ctx: (20,) step-start context of :func:`held_point` (only used if ``held``).
         lines: :class:`LineSet` of the model (see :func:`point_lines`).
         ln: :func:`line_scratch` of this craft.
-        use_lines: Sample the sea of the strip rows (and, if ``full``, the hull row) by phasor
-            recurrence along each row (:func:`~hydrofoil_env.sea.spectral.components_line_row`;
-            equal to point-by-point sampling to ~1e-12); only for component seas with N >= 8.
+        use_lines: Sample the sea of the strip rows and the hull row by phasor recurrence along
+            each row (:func:`~hydrofoil_env.sea.spectral.components_line_row`, equal to point-by-point
+            sampling to ~1e-12; the whole hull row as soon as one station could touch the water,
+            which with a spectral sea's amplitude-sum bound is nearly always); only for component
+            seas with N >= 8.
     """
     strip = model.strip
     strut = model.strut
@@ -618,7 +620,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         nx = px + R00 * rx + R02 * rz
         ny = py + R10 * rx + R12 * rz
         zeta, vn, ve, vd = sea_at_point(sea, i, t, nx, ny, nz, rx, 0.0, rz, held, hold, ns + 3 + j, ctx, lines, ln,
-                                        use_lines and full)
+                                        use_lines)
         d = nz + zeta
         if d > dmax:
             dmax = d

@@ -382,11 +382,17 @@ def components_line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, 
         c, sn = _sincos(kx[i, j] * p0x + ky[i, j] * p0y - omega[i, j] * t + phase[i, j])
         cb[j] = c
         sb[j] = sn
-        eb[j] = _exp_small(-k[j] * d0)
         c, sn = _sincos(kx[i, j] * sx + ky[i, j] * sy)
         cs[j] = c
         ss[j] = sn
-        es[j] = _exp_small(-k[j] * dz)
+    if d0 == 0.0 and dz == 0.0:  # a row at or above the mean surface (hull): exp(-k * 0) = 1 exactly
+        for j in range(amp.shape[1]):
+            eb[j] = 1.0
+            es[j] = 1.0
+    else:
+        for j in range(amp.shape[1]):
+            eb[j] = _exp_small(-k[j] * d0)
+            es[j] = _exp_small(-k[j] * dz)
     amp_i = amp[i]
     for m in range(n_pts):
         r = rows[m]
