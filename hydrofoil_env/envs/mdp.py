@@ -3,11 +3,13 @@
 One implementation serves the single env (a batch of one), the Gymnasium vector env and the SB3
 VecEnv adapter: :class:`EnvConfig` (validated keyword arguments, SI inside), :class:`Batch` (the
 state of n craft with ``reset_rows`` and ``step``). Per agent step, whatever n is, Python makes a
-fixed number of calls: the ACS law (residual mode), one :func:`~hydrofoil_env.sim.core.advance`
-of ``n_substeps`` RK4 steps that also returns the sensors and diagnostics at the new instant
-(``final_diag``; equal to :func:`~hydrofoil_env.sim.core.evaluate` there), and NumPy for
-observation, reward and termination. The core samples the sea once per physics step by default
-(``sea_sampling="step"``; ``"stage"`` = exact sea at every RK4 stage, 4x the sea work). Only
+fixed number of calls: the ACS law (residual mode), one core call of ``n_substeps`` RK4 steps
+that also returns the sensors and diagnostics at the new instant
+(:func:`~hydrofoil_env.sim.core.advance_final`; equal to :func:`~hydrofoil_env.sim.core.evaluate`
+there), and one fused kernel (:func:`~hydrofoil_env.envs.step_kernel.post_step`) for the
+measured sensors, observation, reward terms, episode end and the ``info`` buffers. The core
+samples the sea once per physics step by default (``sea_sampling="step"``; ``"stage"`` = exact
+sea at every RK4 stage, 4x the sea work). Only
 resets (and the streaming extension of the shaped-noise tables, every ``SHAPED_NOISE_CHUNK``
 seconds per craft) loop over craft in Python.
 
