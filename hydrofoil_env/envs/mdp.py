@@ -63,6 +63,7 @@ from .step_kernel import (  # noqa: F401  (the thresholds are part of this modul
     info_views,
     nonfinite_rows,
     post_step,
+    step_times,
 )
 
 __all__ = [
@@ -622,10 +623,8 @@ class Batch:
         cfg = self.cfg
         u = self.command(action)
         u_prev = self.u
-        t0 = (self.steps * cfg.n_substeps) * cfg.physics_dt
+        t0, steps, t1 = step_times(self.steps, cfg.n_substeps, cfg.physics_dt)  # t1 = self.time after this step
         self.sea.ensure(t0, cfg.dt)
-        steps = self.steps + 1
-        t1 = (steps * cfg.n_substeps) * cfg.physics_dt  # = self.time after this step
         # one kernel call: the substeps and the sensors/diagnostics at the new instant
         x = self.x.copy()
         aux = self.aux.copy()

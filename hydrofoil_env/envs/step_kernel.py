@@ -11,6 +11,8 @@ dict of (n, ...) arrays, :func:`info_row` into one craft's dict.
 
 from __future__ import annotations
 
+import operator
+
 import numpy as np
 from numba import njit
 
@@ -34,7 +36,7 @@ from .spaces import observe_row, wrap_angle
 
 __all__ = ["FLAG_FIELDS", "FLOAT_FIELDS", "MAX_HULL_LOAD", "MAX_KEEL_IMMERSION", "MAX_PITCH", "MAX_ROLL",
            "MIN_FOIL_DEPTH", "MIN_SPEED_FRACTION", "SHAPED_NOISE_HEADING_TOL", "SHAPED_NOISE_SPEED_TOL", "info_row",
-           "info_views", "nonfinite_rows", "post_step"]
+           "info_views", "nonfinite_rows", "post_step", "step_times"]
 
 # Episode end (crash) thresholds.
 MAX_ROLL = 30.0 * DEG
@@ -182,6 +184,14 @@ def post_step(diag, x, aux, u, u_prev, noise, h_set, v_set, theta0, psi_ref, sn_
 
 
 @njit(cache=True, nogil=True)
+def step_times(steps, n_substeps, physics_dt):
+    """(time now (steps n_sub) dt, steps + 1, time after the step) per craft [s, -, s]."""
+    t0 = (steps * n_substeps) * physics_dt
+    s1 = steps + 1
+    return t0, s1, (s1 * n_substeps) * physics_dt
+
+
+@njit(cache=True, nogil=True)
 def nonfinite_rows(x):
     """((n,) rows of x with a NaN or inf, whether there is any)."""
     bad = np.zeros(x.shape[0], dtype=np.bool_)
@@ -209,21 +219,24 @@ _ROW_PLANS: dict[tuple[str, ...], tuple] = {}
 
 
 def _row_plan(keys: tuple[str, ...]) -> tuple:
+    """(getter of the scalar values in key order from float + flag column, [(key, buffer 0/1, row, width)])."""
     plan = _ROW_PLANS.get(keys)
     if plan is None:
-        plan = tuple((k, k in _FLOAT_ROWS, *(_FLOAT_ROWS.get(k) or _FLAG_ROWS[k])) for k in keys)
-        _ROW_PLANS[keys] = plan
+        idx, multi = [], []
+        for k in keys:
+            is_float = k in _FLOAT_ROWS
+            r, w = _FLOAT_ROWS[k] if is_float else _FLAG_ROWS[k]
+            idx.append(r if is_float else N_FLOAT + r)  # a placeholder for w > 1, replaced below
+            if w > 1:
+                multi.append((k, 0 if is_float else 1, r, w))
+        plan = _ROW_PLANS[keys] = (operator.itemgetter(*idx), tuple(multi))
     return plan
 
 
 def info_row(fb: np.ndarray, bb: np.ndarray, keys: tuple[str, ...], i: int) -> dict:
     """The info dict of craft i: the i-th entries of :func:`info_views` (NumPy scalars, (w,) views)."""
-    fcol = list(fb[:, i])  # NumPy scalars, as indexing the (n,) views gives
-    bcol = list(bb[:, i])
-    out = {}
-    for k, is_float, r, w in _row_plan(keys):
-        if w == 1:
-            out[k] = fcol[r] if is_float else bcol[r]
-        else:
-            out[k] = (fb if is_float else bb)[r:r + w, i]
+    getter, multi = _row_plan(keys)
+    out = dict(zip(keys, getter(list(fb[:, i]) + list(bb[:, i])), strict=True))  # NumPy scalars
+    for k, which, r, w in multi:
+        out[k] = (fb, bb)[which][r:r + w, i]
     return out
