@@ -13,6 +13,10 @@ Measured in one run on this machine:
   (target >= 100,000 at N = 4096);
 * ``ppo_env_time_fraction``: the share of SB3 PPO's ``learn`` wall time spent inside the env
   (``HydrofoilSB3VecEnv`` with 8 envs; reset + step time / total; target <= 10 %).
+
+Also recorded: the single-env and Pendulum rates per CPU second of this process
+(``*_cpu_steps_per_s``, ``single_vs_pendulum_cpu``) and the 1-minute load average, since the
+machine may be shared.
 """
 
 from __future__ import annotations
@@ -31,8 +35,12 @@ import hydrofoil_env  # noqa: F401
 ENV_ID = "hydrofoil_env/Seakeeping-v0"
 
 
-def steps_per_s(env: gym.Env, seconds: float, seed: int, min_steps: int = 20) -> float:
-    """Steps/s of a Gymnasium env with pre-generated actions (after a warm-up)."""
+def steps_per_s(env: gym.Env, seconds: float, seed: int, min_steps: int = 20, cpu: list | None = None) -> float:
+    """Steps/s of a Gymnasium env with pre-generated actions (after a warm-up).
+
+    If ``cpu`` is a list, the steps per CPU second of this process are appended to it (the machine
+    may be shared: wall-clock rates then understate the env, CPU-time rates much less).
+    """
     rng = np.random.default_rng(seed)
     actions = rng.uniform(env.action_space.low, env.action_space.high,
                           (4096, *env.action_space.shape)).astype(env.action_space.dtype)
@@ -41,6 +49,7 @@ def steps_per_s(env: gym.Env, seconds: float, seed: int, min_steps: int = 20) ->
         if any(env.step(actions[k])[2:4]):
             env.reset()
     n = 0
+    c0 = time.process_time()
     t0 = time.perf_counter()
     while True:
         _, _, term, trunc, _ = env.step(actions[n % 4096])
@@ -49,7 +58,10 @@ def steps_per_s(env: gym.Env, seconds: float, seed: int, min_steps: int = 20) ->
             env.reset()
         if n >= min_steps and time.perf_counter() - t0 >= seconds:
             break
-    return n / (time.perf_counter() - t0)
+    wall = time.perf_counter() - t0
+    if cpu is not None:
+        cpu.append(n / max(time.process_time() - c0, 1e-9))
+    return n / wall
 
 
 def vector_steps_per_s(n_envs: int, seconds: float, seed: int) -> tuple[float, float]:
@@ -138,9 +150,14 @@ def main(argv: list[str] | None = None) -> int:
 
     res: dict = {"machine_cpus": os.cpu_count()}
     print("single env ...", file=sys.stderr)
-    res["single_env_steps_per_s"] = steps_per_s(gym.make(ENV_ID), args.seconds, args.seed)
-    res["pendulum_steps_per_s"] = steps_per_s(gym.make("Pendulum-v1"), args.seconds, args.seed, min_steps=1000)
+    cpu: list[float] = []
+    res["single_env_steps_per_s"] = steps_per_s(gym.make(ENV_ID), args.seconds, args.seed, cpu=cpu)
+    res["pendulum_steps_per_s"] = steps_per_s(gym.make("Pendulum-v1"), args.seconds, args.seed, min_steps=1000,
+                                              cpu=cpu)
     res["single_vs_pendulum"] = res["single_env_steps_per_s"] / res["pendulum_steps_per_s"]
+    res["single_env_cpu_steps_per_s"], res["pendulum_cpu_steps_per_s"] = cpu
+    res["single_vs_pendulum_cpu"] = cpu[0] / cpu[1]
+    res["load_avg_1min"] = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     res["core_only_n1_steps_per_s"] = core_only_steps_per_s(1, args.seconds, args.seed)
     res["vector"] = []
     for n in args.sizes:
@@ -155,6 +172,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'single env steps/s (default kwargs)':<40} {res['single_env_steps_per_s']:>14.1f}")
     print(f"{'Pendulum-v1 steps/s':<40} {res['pendulum_steps_per_s']:>14.1f}")
     print(f"{'single / Pendulum':<40} {res['single_vs_pendulum']:>14.4f} {'>= 0.25':>16}")
+    print(f"{'  same per CPU second of this process':<40} {res['single_vs_pendulum_cpu']:>14.4f}")
     print(f"{'  core alone (one advance), n = 1':<40} {res['core_only_n1_steps_per_s']:>14.1f}")
     for row in res["vector"]:
         tgt = ">= 100000" if row["n"] == 4096 else ""
