@@ -20,6 +20,12 @@ difference from ``"stage"`` is 0.07 % of the RMS steering-station acceleration a
 pitch (``benchmarks/sea_sampling_accuracy.py``). Recorded and final diagnostics are always evaluated
 with the sea sampled at their instant (as :func:`evaluate`).
 
+Sea rows: with a component sea of N >= 8 components the foil strips (one row per foil span) and
+the hull stations (one keel row) are sampled by phasor recurrence along each straight row
+(:func:`~hydrofoil_env.craft.dynamics.point_lines`,
+:func:`~hydrofoil_env.sea.spectral.components_line_row`): two sin/cos/exp passes per row instead
+of one per point, equal to point-by-point sampling to ~1e-12 of the amplitude sum.
+
 Commands are held constant over a call (zero-order hold). Each craft is integrated independently,
 so a batch of n gives bit-identical results to n single runs. Large batches are split into one
 contiguous chunk per core and run in threads (the kernel releases the GIL); it is the same compiled
@@ -77,10 +83,11 @@ JSON in ``benchmarks/results/speed/``: ACS, 40 kn, spectral Neumann seas, seeds 
 steering-station acceleration changes by +0.31 % (dt = 0.01: +0.06 %), RMS pitch by -0.004 %, RMS
 bow-height error by -0.06 %; the 20 Hz time series differ by 1.1 % (acceleration) and 0.13 %
 (pitch) of their RMS; 30 deg bow sea: +0.34 % RMS acceleration. dt = 0.05 s: +2.1 %. In upper sea
-state 5 (hull contacts every few seconds, RMS acceleration ~9.6 m/s^2) the flight is chaotic: a
-1e-6 m/s change of the initial heave velocity alone moves the RMS acceleration by 0.6 % and the
-time series by 26 %; there dt = 0.025 s changes the RMS acceleration by -4.1 % (dt = 0.01: -0.6 %).
-Every run stayed finite and foilborne up to dt = 0.05 s (servo lag 0.04 s, hull contacts).
+state 5 (hull contacts every few seconds, RMS acceleration ~9.8 m/s^2) the flight is chaotic: a
+1e-6 m/s change of the initial heave velocity alone moves the time series by 22 %, and a rounding
+change of 1e-13 m in the sea sampling moved the reference RMS acceleration by 1.8 %; there every
+step size lands within a few % (dt = 0.01: -3.3 %, 0.025: -1.8 %, 0.05: -4.4 %). Every run stayed
+finite and foilborne up to dt = 0.05 s (servo lag 0.04 s, hull contacts).
 """
 
 
