@@ -34,7 +34,7 @@ class HydrofoilEnv(gym.Env):
     The task is ride comfort: small vertical acceleration at the steering station while holding
     height, without broaching the foils or touching the hull.
 
-    The physics runs at ``1/physics_dt`` (default 100 Hz, RK4); the agent acts at ``agent_hz``
+    The physics runs at ``1/physics_dt`` (default 40 Hz, RK4); the agent acts at ``agent_hz``
     (default 20 Hz), ``dt = physics_dt * n_substeps`` (0.05 s). The same batched core drives
     ``HydrofoilVectorEnv`` (``gym.make_vec(..., vectorization_mode="vector_entry_point")``) and the
     SB3 adapter ``HydrofoilSB3VecEnv``.
@@ -136,7 +136,7 @@ class HydrofoilEnv(gym.Env):
     | ``residual_scale``    | float          | 0.25       | residual: fraction of each limit per unit action |
     | ``acs_tuning``        | str            | "default"  | residual: ACS gains ("default" or "paper")     |
     | ``agent_hz``          | float          | 20.0       | agent rate [Hz]; must divide 1 / physics_dt    |
-    | ``physics_dt``        | float          | 0.01       | RK4 step [s]                                   |
+    | ``physics_dt``        | float          | 0.025      | RK4 step [s] (``sim.PHYSICS_DT``)              |
     | ``sea_sampling``      | str            | "step"     | sea once per RK4 step ("step") or per stage ("stage") |
     | ``sensor_noise``      | bool           | False      | seeded sensor noise (``SENSOR_NOISE_RMS``)     |
     | ``craft``             | str            | "ref70"    | "ref70" or "ref70_canard"                      |
@@ -212,10 +212,10 @@ class HydrofoilEnv(gym.Env):
         if not self._ready:
             raise gym.error.ResetNeeded("call reset() before step()")
         a = spaces.validate_action(action, None)
-        obs, reward, terminated, truncated, info = self._batch.step(a)
+        obs, reward, terminated, truncated = self._batch.step_arrays(a)
         if self.render_mode == "human":
             self.render()
-        return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), {k: v[0] for k, v in info.items()}
+        return obs[0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), self._batch.info_row(0)
 
     def render(self):
         """An RGB frame (``rgb_array``) or a window update (``human``)."""

@@ -20,6 +20,12 @@ difference from ``"stage"`` is 0.07 % of the RMS steering-station acceleration a
 pitch (``benchmarks/sea_sampling_accuracy.py``). Recorded and final diagnostics are always evaluated
 with the sea sampled at their instant (as :func:`evaluate`).
 
+Sea rows: with a component sea of N >= 8 components the foil strips (one row per foil span) and
+the hull stations (one keel row) are sampled by phasor recurrence along each straight row
+(:func:`~hydrofoil_env.craft.dynamics.point_lines`,
+:func:`~hydrofoil_env.sea.spectral.components_line_row`): two sin/cos/exp passes per row instead
+of one per point, equal to point-by-point sampling to ~1e-12 of the amplitude sum.
+
 Commands are held constant over a call (zero-order hold). Each craft is integrated independently,
 so a batch of n gives bit-identical results to n single runs. Large batches are split into one
 contiguous chunk per core and run in threads (the kernel releases the GIL); it is the same compiled
@@ -36,7 +42,7 @@ import numpy as np
 from numba import njit
 
 from ..craft.actuators import servo_saturated
-from ..craft.dynamics import derivative_inline, hold_context
+from ..craft.dynamics import _FAST_ROW_MIN, LineSet, derivative_inline, hold_context, line_scratch, point_lines
 from ..craft.layout import (
     A_BROACH_COUNT,
     A_BROACH_NOW,
@@ -66,7 +72,23 @@ from .state import CoreState, layout, validate_command, validate_state
 
 _CPUS = os.cpu_count() or 1  # os.cpu_count() costs ~6 us per call
 
-__all__ = ["SEA_SAMPLINGS", "advance", "evaluate", "sea_bound", "step"]
+__all__ = ["PHYSICS_DT", "SEA_SAMPLINGS", "advance", "advance_final", "evaluate", "sea_bound", "step"]
+
+PHYSICS_DT = 0.025
+"""The default physics (RK4) step [s] of ``simulate``, the environment and ``hydrofoil-eval``.
+
+2 RK4 steps per 20 Hz agent / ACS step. Closed-loop accuracy (``benchmarks/physics_dt_accuracy.py``,
+JSON in ``benchmarks/results/speed/``: ACS, 40 kn, spectral Neumann seas, seeds 1-3, 120 s, held sea
+``"step"``, against dt = 0.005 s with the sea exact per stage): upper sea state 4 head sea, the RMS
+steering-station acceleration changes by +0.31 % (dt = 0.01: +0.06 %), RMS pitch by -0.004 %, RMS
+bow-height error by -0.06 %; the 20 Hz time series differ by 1.1 % (acceleration) and 0.13 %
+(pitch) of their RMS; 30 deg bow sea: +0.34 % RMS acceleration. dt = 0.05 s: +2.1 %. In upper sea
+state 5 (hull contacts every few seconds, RMS acceleration ~9.8 m/s^2) the flight is chaotic: a
+1e-6 m/s change of the initial heave velocity alone moves the time series by 22 %, and a rounding
+change of 1e-13 m in the sea sampling moved the reference RMS acceleration by 1.8 %; there every
+step size lands within a few % (dt = 0.01: -3.3 %, 0.025: -1.8 %, 0.05: -4.4 %). Every run stayed
+finite and foilborne up to dt = 0.05 s (servo lag 0.04 s, hull contacts).
+"""
 
 
 @njit(cache=True, nogil=True)
@@ -137,7 +159,7 @@ def update_flags(model, x, u, aux, work):
 
 @njit(cache=True, nogil=True)
 def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final,
-                t_fin, fin_xdot, fin_diag):
+                t_fin, fin_xdot, fin_diag, lines):
     """Advance craft ``i`` by ``n_steps`` RK4 steps in place (``x``, ``aux``), optionally recording.
 
     When ``record`` is set, ``rec_x[s]``, ``rec_aux[s]`` and ``rec_diag[s]`` receive the state,
@@ -156,8 +178,12 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
     xs = np.empty(nx)
     work = np.empty(2 * ns + 7)
     diag = np.empty(43 + 2 * ns)
-    hold = np.zeros((ns + 3 + model.hull.shape[0], 5))
-    ctx = np.zeros(20)
+    n_pts = ns + 3 + model.hull.shape[0]
+    hold = np.zeros((n_pts, 5))
+    ln = line_scratch(sea, i, n_pts)
+    use_lines = sea.mode == MODE_COMPONENTS and sea.amp.shape[1] >= _FAST_ROW_MIN and lines.rows[0, 0] > 0
+    ctx = np.zeros(21)
+    ctx[20] = ln[3][20]  # k_max of the rows' sampler
     h = 0.5 * dt
     for s in range(n_steps):
         t = t0 + s * dt
@@ -182,7 +208,8 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
                 ts = t + c
                 full = False
                 hs = held
-            derivative_inline(model, sea, i, ts, xs, u, aux, zb, ks[stage], work, diag, full, hs, hold, ctx)
+            derivative_inline(model, sea, i, ts, xs, u, aux, zb, ks[stage], work, diag, full, hs, hold, ctx, lines, ln,
+                              use_lines)
             if stage == 0:
                 if not checked:
                     checked = True
@@ -208,15 +235,28 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
             x[j] = x[j] + (dt / 6.0) * (ks[0, j] + 2.0 * ks[1, j] + 2.0 * ks[2, j] + ks[3, j])
     if final:
         # end-state evaluation: derivative into fin_xdot, diagnostics into fin_diag; flags untouched
-        derivative_inline(model, sea, i, t_fin, x, u, aux, zb, fin_xdot, work, fin_diag, True, False, hold, ctx)
+        derivative_inline(model, sea, i, t_fin, x, u, aux, zb, fin_xdot, work, fin_diag, True, False, hold, ctx,
+                          lines, ln, use_lines)
 
 
 @njit(cache=True, nogil=True)
 def _advance_serial(model, sea, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final,
-                    t_fin, fin_xdot, fin_diag):
+                    t_fin, fin_xdot, fin_diag, lines):
     for i in range(x.shape[0]):
         advance_one(model, sea, i, x[i], u[i], aux[i], t[i], dt, n_steps, zb[i], rec_x[i], rec_aux[i],
-                    rec_diag[i], record, held, final, t_fin[i], fin_xdot[i], fin_diag[i])
+                    rec_diag[i], record, held, final, t_fin[i], fin_xdot[i], fin_diag[i], lines)
+
+
+@njit(cache=True, nogil=True)
+def _advance_flat(m, s, ln, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final, t_fin,
+                  fin_xdot, fin_diag):
+    """:func:`_advance_serial` with the model, sea view and line set passed as plain tuples of their fields.
+
+    Numba types a plain tuple of arrays in C but a NamedTuple through Python (~5 us per call for the
+    three), so the Python side passes ``tuple(model)`` etc. and they are rebuilt here.
+    """
+    _advance_serial(CraftModel(*m), SeaView(*s), x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record,
+                    held, final, t_fin, fin_xdot, fin_diag, LineSet(*ln))
 
 
 def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, parallel, held=False,
@@ -229,21 +269,41 @@ def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, r
     if parallel is None:
         parallel = n >= 16
     workers = min(_CPUS, n) if parallel else 1
+    lines = point_lines(model)
     if workers < 2:
-        _advance_serial(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final,
-                        t_fin, fin_xdot, fin_diag)
+        _advance_flat(tuple(model), tuple(sea), tuple(lines), x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux,
+                      rec_diag, record, held, final, t_fin, fin_xdot, fin_diag)
         return
     edges = np.linspace(0, n, workers + 1).astype(int)
 
     def chunk(a: int, b: int) -> None:
         _advance_serial(model, _slice_view(sea, a, b), x[a:b], u[a:b], aux[a:b], tt[a:b], dt, n_steps, zb[a:b],
                         rec_x[a:b], rec_aux[a:b], rec_diag[a:b], record, held, final, t_fin[a:b], fin_xdot[a:b],
-                        fin_diag[a:b])
+                        fin_diag[a:b], lines)
 
-    with ThreadPoolExecutor(max_workers=workers) as pool:
-        futures = [pool.submit(chunk, int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]
-        for f in futures:
-            f.result()
+    pool = _pool(workers)
+    futures = [pool.submit(chunk, int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]
+    for f in futures:
+        f.result()
+
+
+_POOL: list = []  # [(workers, ThreadPoolExecutor)]: one persistent pool (thread start-up is ~0.1 ms per call)
+
+
+def _pool(workers: int) -> ThreadPoolExecutor:
+    if not _POOL or _POOL[0][0] < workers:
+        if _POOL:
+            _POOL.pop()[1].shutdown(wait=False)
+        _POOL.append((workers, ThreadPoolExecutor(max_workers=workers, thread_name_prefix="hydrofoil-core")))
+    return _POOL[0][1]
+
+
+def _forget_pool() -> None:
+    """After a fork the pool's threads do not exist in the child: start a new pool there."""
+    _POOL.clear()
+
+
+os.register_at_fork(after_in_child=_forget_pool)
 
 
 def _writeable(sea: SeaView) -> SeaView:
@@ -370,6 +430,28 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
     if final_diag:
         out = (*out, fin_diag)
     return out if len(out) > 1 else new
+
+
+def advance_final(model: CraftModel, x: np.ndarray, aux: np.ndarray, u: np.ndarray, sea: SeaView, t: np.ndarray,
+                  dt: float, n_steps: int, zeta_bound: np.ndarray, t_final: np.ndarray, *,
+                  sea_sampling: str = "step") -> np.ndarray:
+    """Trusted in-place form of ``advance(..., validate=False, final_diag=True)`` for inner loops.
+
+    The caller guarantees what :func:`advance` would check or copy: ``x`` (n, NX), ``aux`` (n, NA),
+    ``u`` (n, 5), ``t``, ``t_final`` and ``zeta_bound`` (n,) are C-contiguous float64 and finite,
+    and ``sea`` is a C-contiguous writeable view for n craft. ``x`` and ``aux`` are advanced in
+    place (the same kernel call as ``advance``, so the results are bit-identical to it).
+
+    Returns:
+        (n, ND) diagnostics of the end state at ``t_final``.
+    """
+    n = x.shape[0]
+    fin_xdot = np.empty((n, x.shape[1]))
+    fin_diag = np.empty((n, layout(model).n_diag))
+    e = np.empty((n, 0, 0))
+    _run(model, sea, x, u, aux, t, float(dt), int(n_steps), zeta_bound, e, e, e, False, None, _held(sea_sampling),
+         True, t_final, fin_xdot, fin_diag)
+    return fin_diag
 
 
 def step(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaView, t: float | np.ndarray,
