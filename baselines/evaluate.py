@@ -87,8 +87,11 @@ class EvalResult:
 
 
 def load_controller(controller: str, model: CraftModel, *, tuning: str, tr, dt: float,
-                    yaw_rate: float | Callable[[float], float]) -> Any:
+                    yaw_rate: float | Callable[[float], float], sb3_control: str = "direct",
+                    residual_scale: float = 0.25) -> Any:
     """A policy with the SB3 predict protocol for ``controller`` (``acs``, ``none`` or a model path).
+
+    ``sb3_control`` and ``residual_scale`` say how a saved model's action is applied (as in its training env).
 
     Raises:
         ValueError: for a path that does not exist.
@@ -103,7 +106,8 @@ def load_controller(controller: str, model: CraftModel, *, tuning: str, tr, dt: 
                          f"got {controller!r} (no such file)")
     from .sb3_policy import SB3SensorPolicy
 
-    return SB3SensorPolicy(controller, model, tr, dt=dt)
+    return SB3SensorPolicy(controller, model, tr, dt=dt, control=sb3_control, residual_scale=residual_scale,
+                           acs_tuning=tuning)
 
 
 def _sea_elevation_bow(model: CraftModel, trj: Trajectory) -> np.ndarray:
@@ -173,7 +177,8 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
              heading: float = 0.0, speed: float = 40.0 * KNOT, duration: float = 600.0, dt: float = 0.01,
              control_dt: float = 0.05, seed: int = 1, acs_tuning: str = "default", turn_rate: float | None = None,
              turn_start: float = 10.0, warmup: float = 10.0, craft: CraftParams | CraftModel | None = None,
-             n_components: int = 200, sensor_noise_seed: bool = True) -> EvalResult:
+             n_components: int = 200, sensor_noise_seed: bool = True, sb3_control: str = "direct",
+             residual_scale: float = 0.25) -> EvalResult:
     """Fly one controller through one sea and measure it (all arguments SI).
 
     Args:
@@ -200,6 +205,8 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
         n_components: Components of the spectral sea.
         sensor_noise_seed: Draw sensor noise from the seeded stream (no effect when the craft's
             sensor noise is zero, the REF-70 default).
+        sb3_control: A saved model's action mode, ``"direct"`` or ``"residual"`` (as in its training env).
+        residual_scale: A residual model's scale (fraction of each limit per unit action, env default 0.25).
 
     Returns:
         The :class:`EvalResult`.
@@ -252,7 +259,8 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
         def yaw(t: float) -> float:
             return r_c if t >= turn_start else 0.0
 
-    policy = load_controller(controller, model, tuning=acs_tuning, tr=tr, dt=control_dt, yaw_rate=yaw)
+    policy = load_controller(controller, model, tuning=acs_tuning, tr=tr, dt=control_dt, yaw_rate=yaw,
+                             sb3_control=sb3_control, residual_scale=residual_scale)
     holder: dict[str, Any] = {"state": None}
 
     def command(t: float, measured: np.ndarray, core) -> np.ndarray:

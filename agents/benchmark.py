@@ -1,0 +1,324 @@
+"""``hydrofoil-benchmark``: a trained model against the ACS and ``none`` on the same fixed evaluation seeds.
+
+Example::
+
+    hydrofoil-benchmark --model agents/policies/ppo_residual_ss345/best_model.zip \
+        --sea-states 2 3 4 5 6 --headings 0 90 180 --seeds 5 --duration-s 300 \
+        --json bench.json --markdown bench.md --plot bench.png
+
+Every (controller, sea state, heading, seed) is one *cell*; :func:`run_cell` flies it through
+:func:`baselines.evaluate.evaluate` (the code path of ``hydrofoil-eval``) and returns its metrics,
+so a pool or a cluster can map it over :func:`make_cells`' list. The seeds are
+``agents.seeds.benchmark_seeds`` (2_000_000_000 + k): the same for every controller, disjoint
+from every training and in-training evaluation seed. Per (controller, sea state, heading) the
+table gives the RMS vertical acceleration at the steering station, mean +- std over the seeds
+(population std), the improvement over the ACS in % (positive = smoother ride), and the broaches,
+hull contacts and crashed runs summed over the seeds. A run that crashes (the env would have
+terminated it) keeps flying in the evaluator, so its RMS includes the crash.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import sys
+import time
+from collections.abc import Callable, Iterable
+from typing import Any
+
+import numpy as np
+
+from hydrofoil_env.validation import check_choice, check_range
+
+from . import seeds
+
+__all__ = ["CONTROLLERS", "aggregate", "main", "make_cells", "markdown_table", "plot_rows", "run_cell", "run_cells"]
+
+CONTROLLERS = ("model", "acs", "none")
+"""Controllers of a benchmark: the learned model, the paper's ACS, trim controls held."""
+
+SEAS = ("spectral", "shaped_noise")
+ROW_METRICS = ("rms_accel_steering_mps2", "rms_pitch_deg", "rms_roll_deg", "rms_height_error_m")
+CELL_KEYS = ("controller", "sea_state", "heading_deg", "seed")
+
+
+def model_settings(model_path: str, control: str | None = None) -> dict[str, Any]:
+    """How a saved model's action is applied: from ``config.json`` beside it, unless ``control`` is given."""
+    cfg_path = os.path.join(os.path.dirname(os.path.abspath(model_path)), "config.json")
+    cfg = {}
+    if os.path.isfile(cfg_path):
+        with open(cfg_path, encoding="utf-8") as f:
+            cfg = json.load(f)
+    env_kw = cfg.get("env_kwargs", {})
+    control = control or cfg.get("control")
+    if control is None:
+        raise ValueError(f"--control is needed: no config.json beside {model_path!r} says how the model was trained")
+    check_choice("--control", control, ("residual", "direct"))
+    return {"sb3_control": control, "residual_scale": float(env_kw.get("residual_scale", 0.25)),
+            "acs_tuning": env_kw.get("acs_tuning", "default")}
+
+
+def make_cells(*, model: str | None, sea_states: Iterable[int | str], headings: Iterable[float], n_seeds: int,
+               duration_s: float, sea: str = "spectral", speed_kn: float = 40.0, warmup_s: float = 10.0,
+               controllers: Iterable[str] = CONTROLLERS, control: str | None = None) -> list[dict[str, Any]]:
+    """The benchmark grid as a list of JSON-able cells (sea state x heading x controller x seed)."""
+    check_choice("--sea", sea, SEAS)
+    check_range("--duration-s", duration_s, 20.0, 1e5, unit="s")
+    check_range("--warmup-s", warmup_s, 0.0, duration_s / 2, unit="s")
+    check_range("--speed-kn", speed_kn, 32.0, 45.0, unit="kn")
+    controllers = list(controllers)
+    for c in controllers:
+        check_choice("--controllers", c, CONTROLLERS)
+    if not controllers or len(set(controllers)) != len(controllers):
+        raise ValueError(f"--controllers must be distinct names from {', '.join(CONTROLLERS)}, got {controllers}")
+    settings: dict[str, Any] = {}
+    if "model" in controllers:
+        if model is None or not os.path.isfile(model):
+            raise ValueError(f"--model must be the path of a saved SB3 model (.zip), got {model!r}")
+        settings = model_settings(model, control)
+    states = [_sea_state(s) for s in sea_states]
+    hdgs = [check_range("--headings", h, -180.0, 180.0, unit="deg") for h in headings]
+    if not states or not hdgs:
+        raise ValueError("--sea-states and --headings need at least one value each")
+    cells = []
+    for ss in states:
+        for hd in hdgs:
+            for c in controllers:
+                for sd in seeds.benchmark_seeds(n_seeds):
+                    cell = {"controller": c, "sea_state": ss, "heading_deg": hd, "seed": sd, "sea": sea,
+                            "speed_kn": float(speed_kn), "duration_s": float(duration_s), "warmup_s": float(warmup_s)}
+                    if c == "model":
+                        cell.update(model=os.path.abspath(model), **settings)
+                    cells.append(cell)
+    return cells
+
+
+def _sea_state(v: Any) -> int | str:
+    from hydrofoil_env.sea.sea_states import sea_state_hs_tp
+
+    s = int(v) if isinstance(v, str) and v.strip().isdigit() else v
+    try:
+        sea_state_hs_tp(s)
+    except (ValueError, KeyError, TypeError):
+        raise ValueError(f"--sea-states must be presets 0-8 or upper-N, got {v!r}") from None
+    return s
+
+
+def run_cell(cell: dict[str, Any]) -> dict[str, Any]:
+    """Fly one cell through ``baselines.evaluate.evaluate``; the cell's keys plus the run's metrics."""
+    from baselines.evaluate import evaluate
+    from hydrofoil_env.constants import DEG, KNOT
+
+    c = cell["controller"]
+    kw: dict[str, Any] = {}
+    if c == "model":
+        kw = {"sb3_control": cell["sb3_control"], "residual_scale": cell["residual_scale"],
+              "acs_tuning": cell["acs_tuning"]}
+    t0 = time.process_time()
+    res = evaluate(cell["model"] if c == "model" else c, sea=cell["sea"], sea_state=cell["sea_state"],
+                   heading=cell["heading_deg"] * DEG, speed=cell["speed_kn"] * KNOT, duration=cell["duration_s"],
+                   warmup=cell["warmup_s"], seed=int(cell["seed"]), **kw)
+    m = res.metrics
+    out = {k: cell[k] for k in CELL_KEYS}
+    out.update({k: m[k] for k in (*ROW_METRICS, "broaches", "hull_contacts", "terminated", "terminated_at_s")})
+    out["cpu_s"] = round(time.process_time() - t0, 3)
+    return out
+
+
+def _cell_key(cell: dict[str, Any]) -> str:
+    h = hashlib.sha256(json.dumps(cell, sort_keys=True).encode())
+    if cell["controller"] == "model":
+        with open(cell["model"], "rb") as f:
+            h.update(hashlib.sha256(f.read()).digest())
+    return h.hexdigest()[:24]
+
+
+def run_cells(cells: list[dict[str, Any]], *, map_fn: Callable = map, progress: bool = True,
+              cache_dir: str | None = None) -> list[dict[str, Any]]:
+    """Results of every cell, in the cells' order (``map_fn``: ``map`` or a pool's ordered map).
+
+    ``cache_dir``: reuse / store each cell's result there (keyed by the cell and the model file's hash).
+    """
+    from .atomic import write_json_atomic
+
+    results: list[dict[str, Any] | None] = [None] * len(cells)
+    todo = []
+    for i, c in enumerate(cells):
+        path = os.path.join(cache_dir, _cell_key(c) + ".json") if cache_dir else None
+        if path and os.path.exists(path):
+            with open(path, encoding="utf-8") as f:
+                results[i] = json.load(f)
+        else:
+            todo.append(i)
+    bar = None
+    if progress and todo:
+        try:
+            from tqdm import tqdm
+
+            bar = tqdm(total=len(todo), desc="hydrofoil-benchmark", unit="run", file=sys.stderr)
+        except ImportError:  # pragma: no cover
+            bar = None
+    for i, r in zip(todo, map_fn(run_cell, [cells[i] for i in todo]), strict=True):
+        results[i] = r
+        if cache_dir:
+            write_json_atomic(os.path.join(cache_dir, _cell_key(cells[i]) + ".json"), r)
+        if bar is not None:
+            bar.update(1)
+    if bar is not None:
+        bar.close()
+    return results  # type: ignore[return-value]
+
+
+def aggregate(results: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """One row per (controller, sea state, heading): mean/std over seeds, sums of events, % vs ACS."""
+    groups: dict[tuple, list[dict[str, Any]]] = {}
+    for r in results:
+        groups.setdefault((r["controller"], r["sea_state"], r["heading_deg"]), []).append(r)
+    rows = []
+    for (c, ss, hd), rs in groups.items():
+        row: dict[str, Any] = {"controller": c, "sea_state": ss, "heading_deg": hd, "n_seeds": len(rs),
+                               "seeds": [r["seed"] for r in rs]}
+        for k in ROW_METRICS:
+            v = np.array([r[k] for r in rs], float)
+            row[f"{k}_mean"] = float(v.mean())
+            row[f"{k}_std"] = float(v.std())
+        row["rms_accel_steering_mps2_per_seed"] = [r["rms_accel_steering_mps2"] for r in rs]
+        row["broaches"] = int(sum(r["broaches"] for r in rs))
+        row["hull_contacts"] = int(sum(r["hull_contacts"] for r in rs))
+        row["crashed_runs"] = int(sum(bool(r["terminated"]) for r in rs))
+        rows.append(row)
+    acs = {(r["sea_state"], r["heading_deg"]): r for r in rows if r["controller"] == "acs"}
+    for r in rows:
+        a = acs.get((r["sea_state"], r["heading_deg"]))
+        if a is None or r["controller"] == "acs":
+            r["improvement_over_acs_pct"] = None
+            continue
+        ratio = r["rms_accel_steering_mps2_mean"] / a["rms_accel_steering_mps2_mean"]
+        r["improvement_over_acs_pct"] = 100.0 * (1.0 - ratio)
+        r["no_more_events_than_acs"] = r["broaches"] <= a["broaches"] and r["hull_contacts"] <= a["hull_contacts"]
+    return rows
+
+
+def markdown_table(rows: list[dict[str, Any]]) -> str:
+    """The benchmark table (one line per sea state and heading; controllers side by side)."""
+    ctrls = [c for c in CONTROLLERS if any(r["controller"] == c for r in rows)]
+    by = {(r["controller"], r["sea_state"], r["heading_deg"]): r for r in rows}
+    keys = sorted({(r["sea_state"], r["heading_deg"]) for r in rows}, key=lambda k: (str(k[0]), k[1]))
+    head = ["SS", "heading [deg]"] + [f"{c} RMS a_z [m/s^2]" for c in ctrls]
+    if "model" in ctrls and "acs" in ctrls:
+        head.append("model vs ACS [%]")
+    head += ["broaches " + "/".join(ctrls), "hull contacts " + "/".join(ctrls), "crashed runs " + "/".join(ctrls)]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for ss, hd in keys:
+        cells = [str(ss), f"{hd:g}"]
+        rs = [by.get((c, ss, hd)) for c in ctrls]
+        cells += ["-" if r is None else
+                  f"{r['rms_accel_steering_mps2_mean']:.3f} +- {r['rms_accel_steering_mps2_std']:.3f}" for r in rs]
+        if "model" in ctrls and "acs" in ctrls:
+            m = by.get(("model", ss, hd))
+            imp = None if m is None else m.get("improvement_over_acs_pct")
+            cells.append("-" if imp is None else f"{imp:+.1f}")
+        for k in ("broaches", "hull_contacts", "crashed_runs"):
+            cells.append("/".join("-" if r is None else str(r[k]) for r in rs))
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def plot_rows(rows: list[dict[str, Any]], out: str) -> str:
+    """Bar chart PNG: RMS steering-station acceleration (mean +- std) per sea state, one panel per heading."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ctrls = [c for c in CONTROLLERS if any(r["controller"] == c for r in rows)]
+    hdgs = sorted({r["heading_deg"] for r in rows})
+    states = sorted({r["sea_state"] for r in rows}, key=str)
+    by = {(r["controller"], r["sea_state"], r["heading_deg"]): r for r in rows}
+    fig, axes = plt.subplots(1, len(hdgs), figsize=(4.2 * len(hdgs), 3.8), sharey=True, squeeze=False)
+    w = 0.8 / len(ctrls)
+    for ax, hd in zip(axes[0], hdgs, strict=True):
+        x = np.arange(len(states))
+        for j, c in enumerate(ctrls):
+            rs = [by.get((c, s, hd)) for s in states]
+            m = [np.nan if r is None else r["rms_accel_steering_mps2_mean"] for r in rs]
+            e = [0.0 if r is None else r["rms_accel_steering_mps2_std"] for r in rs]
+            ax.bar(x + (j - (len(ctrls) - 1) / 2) * w, m, w, yerr=e, capsize=2, label=c)
+            for k, r in enumerate(rs):
+                if r is not None and r["crashed_runs"]:
+                    ax.text(x[k] + (j - (len(ctrls) - 1) / 2) * w, m[k], "x" * 1, ha="center", va="bottom",
+                            fontsize=8, color="r")
+        ax.set_xticks(x, [str(s) for s in states])
+        ax.set_xlabel("sea state")
+        ax.set_title(f"heading {hd:g} deg ({'head' if hd == 0 else 'following' if abs(hd) == 180 else 'oblique'})")
+        ax.set_yscale("log")
+        ax.grid(alpha=0.3, axis="y", which="both")
+    axes[0][0].set_ylabel("RMS steering-station a_z [m/s$^2$]")
+    axes[0][-1].legend(fontsize=8, title="x = some runs crashed", title_fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command-line parser."""
+    p = argparse.ArgumentParser(prog="hydrofoil-benchmark", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+                                description="A trained model vs the ACS and trim held (none), by RMS steering-station "
+                                            "vertical acceleration per sea state and heading, on fixed seeds.")
+    p.add_argument("--model", default=None, help="saved SB3 model (.zip), e.g. RUN_DIR/best_model.zip")
+    p.add_argument("--control", default=None, choices=["residual", "direct"],
+                   help="how the model acts (default: from config.json beside the model)")
+    p.add_argument("--controllers", nargs="+", default=list(CONTROLLERS), help="subset of model acs none")
+    p.add_argument("--sea-states", nargs="+", default=["2", "3", "4", "5", "6"], help="sea-state presets")
+    p.add_argument("--headings", nargs="+", type=float, default=[0.0, 90.0, 180.0],
+                   help="wave headings [deg], 0 = head sea")
+    p.add_argument("--seeds", type=int, default=5, help="evaluation seeds per cell (2e9 + k, k < N)")
+    p.add_argument("--duration-s", type=float, default=300.0, help="flight time per run [s]")
+    p.add_argument("--warmup-s", type=float, default=10.0, help="start of the statistics window [s]")
+    p.add_argument("--sea", default="spectral", help="sea generator: spectral or shaped_noise")
+    p.add_argument("--speed-kn", type=float, default=40.0, help="speed [kn]")
+    p.add_argument("--json", default=None, help="write the rows (and every run) to this JSON file")
+    p.add_argument("--markdown", default=None, help="write the table to this markdown file")
+    p.add_argument("--plot", default=None, help="write the bar chart to this PNG")
+    p.add_argument("--cache-dir", default=None, help="reuse / store each run's result here")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console entry point."""
+    from .atomic import write_bytes_atomic, write_json_atomic
+
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        cells = make_cells(model=args.model, sea_states=args.sea_states, headings=args.headings, n_seeds=args.seeds,
+                           duration_s=args.duration_s, sea=args.sea, speed_kn=args.speed_kn, warmup_s=args.warmup_s,
+                           controllers=args.controllers, control=args.control)
+    except ValueError as exc:
+        parser.error(str(exc))
+    t0 = time.time()
+    results = run_cells(cells, progress=not args.no_progress, cache_dir=args.cache_dir)
+    wall = time.time() - t0
+    rows = aggregate(results)
+    table = markdown_table(rows)
+    print(table)
+    print(f"\n{len(cells)} runs of {args.duration_s:g} s in {wall:.0f} s wall", file=sys.stderr)
+    meta = {"command": ["hydrofoil-benchmark"] + (sys.argv[1:] if argv is None else list(argv)),
+            "model": args.model, "sea": args.sea, "speed_kn": args.speed_kn, "duration_s": args.duration_s,
+            "warmup_s": args.warmup_s, "seeds": seeds.benchmark_seeds(args.seeds), "wall_s": round(wall, 1),
+            "std": "population std over seeds (ddof=0)"}
+    if args.json:
+        write_json_atomic(args.json, {"meta": meta, "rows": rows, "runs": results})
+    if args.markdown:
+        write_bytes_atomic(args.markdown, (table + "\n").encode())
+    if args.plot:
+        plot_rows(rows, args.plot)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,350 @@
+"""``hydrofoil-train``: train a Seakeeping controller with stable-baselines3 on the native batched env.
+
+Example (the shipped policy's command is in ``agents/policies/*/README.md``)::
+
+    hydrofoil-train --algo ppo --control residual --sea-state 4 --randomize-sea-states 3 4 5 \
+        --timesteps 1000000 --n-envs 16 --seed 0 --out runs/ppo_residual
+
+The run directory gets ``config.json`` (exact config, hyperparameters, seeds, versions, git
+commit), ``run_state.json`` (steps done, wall time per segment), ``checkpoint.zip`` (written
+atomically every ``--checkpoint-freq`` steps and at the end), ``best_model.zip`` (best mean return
+on the held-out evaluation seeds), ``final_model.zip``, ``evaluations.json``, ``monitor/`` (episode
+returns), ``tb/`` (TensorBoard: ``tensorboard --logdir RUN_DIR/tb``) and ``training_curve.png``.
+``--resume RUN_DIR`` continues a stopped run from its checkpoint with the step count carried on
+(optionally to a larger ``--timesteps`` total). Seeds: :mod:`agents.seeds`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import os
+import subprocess
+import sys
+import time
+from typing import Any
+
+from hydrofoil_env.validation import check_choice
+
+from . import hparams, seeds
+
+__all__ = ["FRAMEWORKS", "build_parser", "main", "make_train_config", "train"]
+
+FRAMEWORKS = ("sb3",)
+"""Training back ends (``--framework``)."""
+
+CONTROLS = ("residual", "direct")
+DEFAULTS: dict[str, Any] = {
+    "framework": "sb3", "algo": "ppo", "control": "residual", "sea_state": "4", "timesteps": 1_000_000,
+    "n_envs": 8, "seed": 0, "eval_freq": 50_000, "n_eval_episodes": 8, "checkpoint_freq": 50_000,
+    "hyperparams": None, "set": [], "randomize_sea_states": None, "threads": 1,
+}
+"""Option defaults (options are parsed as None so that ``--resume`` can tell which ones were given)."""
+
+RESUME_CHANGEABLE = ("timesteps",)
+MAX_TIMESTEPS = 10**9
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The command-line parser."""
+    p = argparse.ArgumentParser(
+        prog="hydrofoil-train",
+        description="Train a ride-comfort controller for the hydrofoil Seakeeping env (stable-baselines3).",
+        epilog="Defaults: " + ", ".join(f"--{k.replace('_', '-')} {v}" for k, v in DEFAULTS.items()
+                                        if v not in (None, [])),
+    )
+    p.add_argument("--framework", choices=FRAMEWORKS, default=None, help="training back end")
+    p.add_argument("--algo", default=None, help=f"algorithm: {', '.join(hparams.ALGOS)}")
+    p.add_argument("--control", default=None, help="residual (action added to the ACS command) or direct")
+    p.add_argument("--sea-state", default=None, help="sea-state preset 0-8 or upper-N (fixed every episode)")
+    p.add_argument("--randomize-sea-states", nargs="+", type=int, default=None, metavar="SS",
+                   help="draw each episode's sea state uniformly from these consecutive presets (e.g. 3 4 5)")
+    p.add_argument("--timesteps", type=int, default=None, help="total env steps (with --resume: the new total)")
+    p.add_argument("--n-envs", type=int, default=None, help="parallel sub-envs of the batched env (1-1000)")
+    p.add_argument("--seed", type=int, default=None, help=f"run seed 0-{seeds.MAX_RUN_SEED} (see agents.seeds)")
+    p.add_argument("--out", default=None, help="new run directory (must not exist or be empty)")
+    p.add_argument("--resume", default=None, metavar="RUN_DIR", help="continue this run from its checkpoint")
+    p.add_argument("--hyperparams", default=None, help="YAML file (default agents/hyperparams/<algo>.yml)")
+    p.add_argument("--set", action="append", default=None, metavar="KEY=VALUE",
+                   help="override a hyperparameter (YAML value; dotted keys, e.g. env_kwargs.residual_scale=0.5)")
+    p.add_argument("--eval-freq", type=int, default=None, help="held-out evaluation period [env steps], 0 = off")
+    p.add_argument("--n-eval-episodes", type=int, default=None, help="held-out evaluation episodes (1-1000)")
+    p.add_argument("--checkpoint-freq", type=int, default=None, help="checkpoint period [env steps]")
+    p.add_argument("--threads", type=int, default=None, help="torch CPU threads (1-64)")
+    p.add_argument("--no-progress-bar", action="store_true", help="no SB3 progress bar")
+    return p
+
+
+def _int_in(name: str, v: Any, lo: int, hi: int) -> int:
+    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {v!r}")
+    return v
+
+
+def _sea_state(v: Any) -> int | str:
+    from hydrofoil_env.sea.sea_states import sea_state_hs_tp
+
+    s = int(v) if isinstance(v, str) and v.strip().isdigit() else v
+    try:
+        sea_state_hs_tp(s)
+    except (ValueError, KeyError, TypeError):
+        raise ValueError(f"--sea-state must be a preset 0-8 or upper-N, got {v!r}") from None
+    return s
+
+
+def _randomized(v: list[int] | None) -> tuple[int, int] | None:
+    if v is None:
+        return None
+    if not v or any(not 0 <= s <= 8 for s in v):
+        raise ValueError(f"--randomize-sea-states must be sea states in [0, 8], got {v}")
+    lo, hi = min(v), max(v)
+    if sorted(set(v)) != list(range(lo, hi + 1)):
+        raise ValueError(f"--randomize-sea-states must be consecutive sea states (e.g. 3 4 5), got {v}")
+    return (lo, hi)
+
+
+def make_train_config(args: argparse.Namespace) -> dict[str, Any]:
+    """Validate the options of a new run and resolve them into the run's config (``config.json``)."""
+    o = {k: (getattr(args, k) if getattr(args, k) is not None else d) for k, d in DEFAULTS.items()}
+    check_choice("--framework", o["framework"], FRAMEWORKS)
+    check_choice("--algo", o["algo"], hparams.ALGOS)
+    check_choice("--control", o["control"], CONTROLS)
+    sea_state = _sea_state(o["sea_state"])
+    rand = _randomized(o["randomize_sea_states"])
+    timesteps = _int_in("--timesteps", o["timesteps"], 1, MAX_TIMESTEPS)
+    n_envs = _int_in("--n-envs", o["n_envs"], 1, seeds.MAX_STREAMS)
+    seed = _int_in("--seed", o["seed"], 0, seeds.MAX_RUN_SEED)
+    eval_freq = _int_in("--eval-freq", o["eval_freq"], 0, MAX_TIMESTEPS)
+    n_eval = _int_in("--n-eval-episodes", o["n_eval_episodes"], 1, seeds.MAX_STREAMS)
+    ckpt = _int_in("--checkpoint-freq", o["checkpoint_freq"], 1, MAX_TIMESTEPS)
+    threads = _int_in("--threads", o["threads"], 1, 64)
+    if args.out is None:
+        raise ValueError("--out RUN_DIR is required (or --resume RUN_DIR)")
+    if os.path.exists(args.out) and (not os.path.isdir(args.out) or os.listdir(args.out)):
+        raise ValueError(f"--out {args.out!r} already exists and is not empty (use --resume to continue a run)")
+    hp = hparams.load_hyperparams(o["algo"], o["hyperparams"])
+    hp = hparams.apply_overrides(o["algo"], hp, list(o["set"]))
+    env_kwargs = dict(hp.get("env_kwargs") or {})
+    clash = sorted(set(env_kwargs) & {"control", "sea_state", "hs_m", "wind_speed_kn", "max_episode_steps"})
+    if clash:
+        raise ValueError(f"env_kwargs must not set {clash}: use --control / --sea-state / --randomize-sea-states "
+                         "and the max_episode_steps hyperparameter")
+    max_steps = _int_in("max_episode_steps", hp.get("max_episode_steps", 1000), 1, 10**7)
+    env_kwargs.update(control=o["control"], sea_state=list(rand) if rand else sea_state)
+    _check_env_kwargs(env_kwargs, max_steps)
+    first_train, first_eval = seeds.train_seed(seed), seeds.eval_seed(seed)
+    return {
+        "command": [os.path.basename(sys.argv[0])] + sys.argv[1:],
+        "framework": o["framework"], "algo": o["algo"], "control": o["control"],
+        "sea_state": sea_state, "randomize_sea_states": list(rand) if rand else None,
+        "timesteps": timesteps, "n_envs": n_envs, "seed": seed,
+        "seeds": {"train_sub_env_0": first_train, "train": [first_train, first_train + n_envs - 1],
+                  "eval_episode_0": first_eval, "eval": [first_eval, first_eval + n_eval - 1],
+                  "scheme": "agents.seeds: train S*1000+i, held-out eval 1e9+S*1000+j, benchmark 2e9+k"},
+        "eval_freq": eval_freq, "n_eval_episodes": n_eval, "checkpoint_freq": ckpt, "threads": threads,
+        "hyperparams_file": o["hyperparams"] or os.path.join("agents", "hyperparams", f"{o['algo']}.yml"),
+        "overrides": list(o["set"]), "hyperparams": hp, "env_kwargs": env_kwargs,
+        "max_episode_steps": max_steps, "versions": versions(), "git": git_info(),
+        "created_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+    }
+
+
+def _check_env_kwargs(env_kwargs: dict[str, Any], max_steps: int) -> None:
+    from hydrofoil_env.envs.mdp import make_config
+
+    kw = dict(env_kwargs)
+    if isinstance(kw.get("sea_state"), list):
+        kw["sea_state"] = tuple(kw["sea_state"])
+    try:
+        make_config(max_episode_steps=max_steps, **kw)
+    except TypeError as exc:
+        raise ValueError(f"env_kwargs: {exc}") from None
+
+
+def versions() -> dict[str, str]:
+    """Python and package versions of this run."""
+    import platform
+    from importlib import metadata
+
+    out = {"python": platform.python_version()}
+    for pkg in ("hydrofoil-env", "stable-baselines3", "torch", "gymnasium", "numpy", "numba", "scipy", "pyyaml"):
+        try:
+            out[pkg] = metadata.version(pkg)
+        except metadata.PackageNotFoundError:
+            out[pkg] = None
+    return out
+
+
+def git_info() -> dict[str, Any]:
+    """Commit and dirty flag of the source tree this code runs from (None outside a git checkout)."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    try:
+        commit = subprocess.run(["git", "-C", here, "rev-parse", "HEAD"], capture_output=True, text=True,
+                                timeout=10, check=True).stdout.strip()
+        status = subprocess.run(["git", "-C", here, "status", "--porcelain"], capture_output=True, text=True,
+                                timeout=10, check=True).stdout
+        return {"commit": commit, "dirty": bool(status.strip())}
+    except (OSError, subprocess.SubprocessError):
+        return {"commit": None, "dirty": None}
+
+
+def make_vec_env(config: dict[str, Any], n_envs: int, *, full_info: bool = False):
+    """The native batched SB3 env of a run config."""
+    from hydrofoil_env.envs.sb3_vec_env import HydrofoilSB3VecEnv
+
+    kw = dict(config["env_kwargs"])
+    if isinstance(kw.get("sea_state"), list):
+        kw["sea_state"] = tuple(kw["sea_state"])
+    return HydrofoilSB3VecEnv(n_envs, max_episode_steps=config["max_episode_steps"], full_info=full_info, **kw)
+
+
+def train(config: dict[str, Any], run_dir: str, *, resume: bool = False, progress_bar: bool = True) -> dict[str, Any]:
+    """Train (or continue) the run of ``config`` in ``run_dir``; returns its ``run_state``."""
+    check_choice("framework", config["framework"], FRAMEWORKS)
+    return _train_sb3(config, run_dir, resume=resume, progress_bar=progress_bar)
+
+
+def _train_sb3(config: dict[str, Any], run_dir: str, *, resume: bool, progress_bar: bool) -> dict[str, Any]:
+    import json
+
+    import torch
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    from .atomic import save_model_atomic, write_json_atomic
+    from .callbacks import CHECKPOINT, REPLAY_BUFFER, AtomicCheckpoint, HeldOutEval, load_history, write_checkpoint
+    from .curve import plot_training_curve
+
+    torch.set_num_threads(config["threads"])
+    algo, seed = config["algo"], config["seed"]
+    cls = hparams.algo_class(algo)
+    os.makedirs(os.path.join(run_dir, "monitor"), exist_ok=True)
+    state_path = os.path.join(run_dir, "run_state.json")
+    state = {"num_timesteps": 0, "segments": []}
+    if resume:
+        with open(state_path, encoding="utf-8") as f:
+            state = json.load(f)
+    segment = len(state["segments"])
+    venv = VecMonitor(make_vec_env(config, config["n_envs"]),
+                      filename=os.path.join(run_dir, "monitor", f"segment{segment:02d}"))
+    off_policy = algo in ("sac", "td3")
+    kwargs = hparams.build_algo_kwargs(algo, config["hyperparams"], n_actions=4)
+    tb = os.path.join(run_dir, "tb")
+    if resume:
+        model = cls.load(os.path.join(run_dir, CHECKPOINT), env=venv, device="cpu", tensorboard_log=tb)
+        rb = os.path.join(run_dir, REPLAY_BUFFER)
+        if off_policy and os.path.exists(rb):
+            model.load_replay_buffer(rb)
+    else:
+        model = cls(env=venv, seed=seed, device="cpu", verbose=0, tensorboard_log=tb, **kwargs)
+    # SB3 seeds the env with the run seed; re-seed it from the documented scheme (agents.seeds)
+    venv.seed(config["seeds"]["train_sub_env_0"])
+    callbacks = [AtomicCheckpoint(run_dir, config["checkpoint_freq"], replay_buffer=off_policy)]
+    evaluator = None
+    if config["eval_freq"] > 0:
+        eval_env = make_vec_env(config, config["n_eval_episodes"], full_info=True)
+        evaluator = HeldOutEval(eval_env, config["seeds"]["eval_episode_0"], config["eval_freq"], run_dir,
+                                history=load_history(run_dir))
+        callbacks.append(evaluator)
+        if not resume and config["control"] == "residual":
+            _write_acs_reference(eval_env, config, run_dir)
+    remaining = config["timesteps"] - model.num_timesteps
+    t0, start_steps = time.time(), int(model.num_timesteps)
+    started = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+    interrupted = False
+    try:
+        if remaining > 0:
+            model.learn(total_timesteps=remaining, callback=callbacks, progress_bar=progress_bar,
+                        reset_num_timesteps=not resume, tb_log_name=algo.upper())
+    except KeyboardInterrupt:
+        interrupted = True
+    write_checkpoint(model, run_dir, replay_buffer=off_policy)
+    if not interrupted:
+        save_model_atomic(model, os.path.join(run_dir, "final_model.zip"))
+        last = evaluator.history[-1]["timesteps"] if evaluator is not None and evaluator.history else None
+        if evaluator is not None and last != model.num_timesteps:
+            evaluator.evaluate_now()
+    state["num_timesteps"] = int(model.num_timesteps)
+    state["segments"].append({"started_utc": started, "start_timesteps": start_steps,
+                              "end_timesteps": int(model.num_timesteps), "wall_s": round(time.time() - t0, 1),
+                              "interrupted": interrupted})
+    state["wall_s_total"] = round(sum(s["wall_s"] for s in state["segments"]), 1)
+    if evaluator is not None:
+        state["best_mean_reward"] = evaluator.best
+    write_json_atomic(state_path, state)
+    try:
+        plot_training_curve(run_dir)
+    except Exception as exc:  # noqa: BLE001 - a plotting failure must not lose the run
+        print(f"hydrofoil-train: training curve not written ({exc})", file=sys.stderr)
+    if interrupted:
+        raise KeyboardInterrupt(f"stopped at {model.num_timesteps} steps; continue with --resume {run_dir}")
+    return state
+
+
+def _write_acs_reference(eval_env, config: dict[str, Any], run_dir: str) -> None:
+    """Residual runs: the held-out episodes flown with a zero residual (= the ACS alone), for the curve."""
+    import numpy as np
+
+    from .atomic import write_json_atomic
+    from .callbacks import run_eval_episodes
+
+    class _Zero:
+        def predict(self, obs, deterministic=True):
+            return np.zeros((obs.shape[0], 4), np.float32), None
+
+    res = run_eval_episodes(_Zero(), eval_env, config["seeds"]["eval_episode_0"])
+    write_json_atomic(os.path.join(run_dir, "eval_acs_reference.json"), res)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console entry point."""
+    from .atomic import write_json_atomic
+
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        if args.resume is not None:
+            config, run_dir = _resume_config(args)
+        else:
+            config, run_dir = make_train_config(args), args.out
+            os.makedirs(run_dir, exist_ok=True)
+            write_json_atomic(os.path.join(run_dir, "config.json"), config)
+    except ValueError as exc:
+        parser.error(str(exc))
+    try:
+        state = train(config, run_dir, resume=args.resume is not None, progress_bar=not args.no_progress_bar)
+    except KeyboardInterrupt as exc:
+        print(f"hydrofoil-train: {exc}", file=sys.stderr)
+        return 130
+    print(f"hydrofoil-train: {state['num_timesteps']} steps in {run_dir} "
+          f"({state['segments'][-1]['wall_s']:.0f} s this segment, {state['wall_s_total']:.0f} s total)")
+    return 0
+
+
+def _resume_config(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    import json
+
+    from .atomic import write_json_atomic
+
+    run_dir = args.resume
+    path = os.path.join(run_dir, "config.json")
+    if not os.path.isfile(path) or not os.path.isfile(os.path.join(run_dir, "checkpoint.zip")):
+        raise ValueError(f"--resume {run_dir!r} is not a run directory with config.json and checkpoint.zip")
+    if args.out is not None:
+        raise ValueError("--out cannot be given with --resume (the run continues in its own directory)")
+    fixed = [k for k in DEFAULTS if k not in RESUME_CHANGEABLE and getattr(args, k) not in (None, [])]
+    if fixed:
+        names = ", ".join("--" + k.replace("_", "-") for k in fixed)
+        raise ValueError(f"{names} cannot be changed on --resume (the run's config.json fixes it); "
+                         "only --timesteps (a new total) can")
+    with open(path, encoding="utf-8") as f:
+        config = json.load(f)
+    if args.timesteps is not None:
+        config["timesteps"] = _int_in("--timesteps", args.timesteps, 1, MAX_TIMESTEPS)
+        config.setdefault("resumes", []).append({"timesteps": config["timesteps"],
+                                                 "command": [os.path.basename(sys.argv[0])] + sys.argv[1:]})
+        write_json_atomic(path, config)
+    return config, run_dir
+
+
+if __name__ == "__main__":
+    sys.exit(main())
