@@ -57,11 +57,13 @@ def plot_training_curve(run_dir: str, out: str | None = None) -> str:
         ax1.axhline(ref["mean_reward"], color="k", ls="--", lw=1, label="ACS alone (zero residual)")
         ax2.axhline(ref["rms_accel_steering_mps2"], color="k", ls="--", lw=1, label="ACS alone (zero residual)")
     ax1.set_ylabel("episode return [-]")
-    ax1.legend(fontsize=8)
+    if ax1.get_legend_handles_labels()[0]:
+        ax1.legend(fontsize=8)
     ax1.grid(alpha=0.3)
     ax2.set_ylabel("RMS steering-station accel [m/s$^2$]")
     ax2.set_xlabel("env steps")
-    ax2.legend(fontsize=8)
+    if ax2.get_legend_handles_labels()[0]:
+        ax2.legend(fontsize=8)
     ax2.grid(alpha=0.3)
     fig.suptitle(f"training curve: {os.path.basename(os.path.abspath(run_dir))}")
     fig.tight_layout()

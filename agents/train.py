@@ -132,6 +132,7 @@ def make_train_config(args: argparse.Namespace) -> dict[str, Any]:
     max_steps = _int_in("max_episode_steps", hp.get("max_episode_steps", 1000), 1, 10**7)
     env_kwargs.update(control=o["control"], sea_state=list(rand) if rand else sea_state)
     _check_env_kwargs(env_kwargs, max_steps)
+    _check_algo_kwargs(o["algo"], hp, env_kwargs, max_steps)
     first_train, first_eval = seeds.train_seed(seed), seeds.eval_seed(seed)
     return {
         "command": [os.path.basename(sys.argv[0])] + sys.argv[1:],
@@ -159,6 +160,16 @@ def _check_env_kwargs(env_kwargs: dict[str, Any], max_steps: int) -> None:
         make_config(max_episode_steps=max_steps, **kw)
     except TypeError as exc:
         raise ValueError(f"env_kwargs: {exc}") from None
+
+
+def _check_algo_kwargs(algo: str, hp: dict[str, Any], env_kwargs: dict[str, Any], max_steps: int) -> None:
+    """Build the model once on a 1-env adapter, so a bad hyperparameter value fails before the run starts."""
+    kwargs = hparams.build_algo_kwargs(algo, hp, n_actions=4)
+    venv = make_vec_env({"env_kwargs": env_kwargs, "max_episode_steps": max_steps}, 1)
+    try:
+        hparams.algo_class(algo)(env=venv, device="cpu", verbose=0, **kwargs)
+    except (TypeError, ValueError, AssertionError, KeyError) as exc:
+        raise ValueError(f"{algo} hyperparameters rejected by stable-baselines3: {exc}") from None
 
 
 def versions() -> dict[str, str]:
