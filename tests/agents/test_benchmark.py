@@ -1,0 +1,114 @@
+"""hydrofoil-benchmark on a tiny grid: JSON schema, aggregation from the runs, seeds, cells, cache, errors."""
+
+import json
+import os
+import pickle
+
+import numpy as np
+import pytest
+
+pytest.importorskip("stable_baselines3")
+
+from agents import benchmark, seeds  # noqa: E402
+from agents.train import main as train_main  # noqa: E402
+
+ROW_KEYS = {"controller", "sea_state", "heading_deg", "rms_accel_steering_mps2_mean", "rms_accel_steering_mps2_std",
+            "broaches", "hull_contacts", "crashed_runs", "n_seeds", "seeds", "improvement_over_acs_pct"}
+
+
+@pytest.fixture(scope="module")
+def model_path(tmp_path_factory):
+    out = tmp_path_factory.mktemp("bench") / "run"
+    assert train_main(["--timesteps", "128", "--n-envs", "2", "--seed", "5", "--out", str(out),
+                       "--set", "n_steps=64", "--set", "batch_size=64", "--set", "n_epochs=1",
+                       "--set", "max_episode_steps=50", "--eval-freq", "0", "--no-progress-bar"]) == 0
+    return str(out / "final_model.zip")
+
+
+@pytest.fixture(scope="module")
+def bench(model_path, tmp_path_factory):
+    d = tmp_path_factory.mktemp("out")
+    argv = ["--model", model_path, "--sea-states", "3", "--headings", "0", "180", "--seeds", "2",
+            "--duration-s", "20", "--warmup-s", "5", "--json", str(d / "b.json"), "--markdown", str(d / "b.md"),
+            "--plot", str(d / "b.png"), "--no-progress"]
+    assert benchmark.main(argv) == 0
+    return d, json.load(open(d / "b.json"))
+
+
+def test_json_schema_and_rows_from_runs(bench):
+    d, out = bench
+    rows, runs = out["rows"], out["runs"]
+    assert len(runs) == 3 * 2 * 2 and len(rows) == 3 * 2
+    assert {(r["controller"], r["heading_deg"]) for r in rows} == {(c, h) for c in ("model", "acs", "none")
+                                                                   for h in (0.0, 180.0)}
+    for r in rows:
+        assert ROW_KEYS <= set(r), ROW_KEYS - set(r)
+        mine = [x for x in runs if (x["controller"], x["heading_deg"]) == (r["controller"], r["heading_deg"])]
+        v = np.array([x["rms_accel_steering_mps2"] for x in mine])
+        assert r["rms_accel_steering_mps2_mean"] == pytest.approx(v.mean())
+        assert r["rms_accel_steering_mps2_std"] == pytest.approx(v.std())
+        assert r["broaches"] == sum(x["broaches"] for x in mine)
+        assert r["seeds"] == seeds.benchmark_seeds(2) and r["n_seeds"] == 2
+    by = {(r["controller"], r["heading_deg"]): r for r in rows}
+    for h in (0.0, 180.0):
+        a, m = by[("acs", h)], by[("model", h)]
+        assert a["improvement_over_acs_pct"] is None
+        assert m["improvement_over_acs_pct"] == pytest.approx(
+            100 * (1 - m["rms_accel_steering_mps2_mean"] / a["rms_accel_steering_mps2_mean"]))
+    # trim held in sea state 3 head seas is rougher than the ACS (measured 1.7x): the benchmark resolves controllers
+    assert by[("none", 0.0)]["rms_accel_steering_mps2_mean"] > 1.3 * by[("acs", 0.0)]["rms_accel_steering_mps2_mean"]
+    assert out["meta"]["seeds"] == seeds.benchmark_seeds(2)
+    md = open(d / "b.md").read()
+    assert md.startswith("| SS | heading [deg] |") and md.count("\n") == 4
+    assert os.path.getsize(d / "b.png") > 5000
+
+
+def test_model_cell_is_the_evaluator_run(model_path):
+    from baselines.evaluate import evaluate
+    from hydrofoil_env.constants import DEG, KNOT
+
+    cell = benchmark.make_cells(model=model_path, sea_states=[3], headings=[0], n_seeds=1, duration_s=20,
+                                warmup_s=5, controllers=["model"])[0]
+    assert cell["sb3_control"] == "residual" and cell["seed"] == seeds.BENCHMARK_BASE
+    got = benchmark.run_cell(cell)
+    ref = evaluate(model_path, sea="spectral", sea_state=3, heading=0 * DEG, speed=40 * KNOT, duration=20,
+                   warmup=5, seed=seeds.BENCHMARK_BASE, sb3_control="residual").metrics
+    assert got["rms_accel_steering_mps2"] == ref["rms_accel_steering_mps2"]
+    direct = evaluate(model_path, sea="spectral", sea_state=3, duration=20, warmup=5, seed=seeds.BENCHMARK_BASE,
+                      sb3_control="direct").metrics
+    assert direct["rms_accel_steering_mps2"] != got["rms_accel_steering_mps2"]
+
+
+def test_cells_are_picklable_and_cached(model_path, tmp_path, monkeypatch):
+    cells = benchmark.make_cells(model=model_path, sea_states=["2"], headings=[90], n_seeds=1, duration_s=20,
+                                 warmup_s=5, controllers=["acs", "model"])
+    assert pickle.loads(pickle.dumps(benchmark.run_cell)) is benchmark.run_cell
+    assert json.loads(json.dumps(cells)) == cells
+    first = benchmark.run_cells(cells, map_fn=lambda f, xs: [f(x) for x in xs], progress=False, cache_dir=str(tmp_path))
+    assert [r["controller"] for r in first] == ["acs", "model"]
+
+    def boom(cell):
+        raise AssertionError("cache miss")
+
+    monkeypatch.setattr(benchmark, "run_cell", boom)
+    assert benchmark.run_cells(cells, progress=False, cache_dir=str(tmp_path)) == first
+
+
+@pytest.mark.parametrize(("argv", "needle"), [
+    (["--seeds", "0"], "--seeds"),
+    (["--seeds", "1001"], "--seeds"),
+    (["--duration-s", "5"], "--duration-s"),
+    (["--sea-states", "12"], "--sea-states"),
+    (["--headings", "400"], "--headings"),
+    (["--controllers", "pid"], "--controllers"),
+    (["--controllers", "acs", "acs"], "--controllers"),
+    (["--sea", "calm"], "--sea"),
+    (["--speed-kn", "60"], "--speed-kn"),
+    (["--model", "/no/such/model.zip"], "--model"),
+])
+def test_bad_arguments_name_the_parameter(model_path, capsys, argv, needle):
+    base = [] if "--model" in argv else ["--model", model_path]
+    with pytest.raises(SystemExit) as exc:
+        benchmark.main([*base, *argv, "--no-progress"])
+    assert exc.value.code == 2
+    assert needle in capsys.readouterr().err
