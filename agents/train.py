@@ -19,8 +19,10 @@ from __future__ import annotations
 import argparse
 import datetime
 import os
+import signal
 import subprocess
 import sys
+import threading
 import time
 from typing import Any
 
@@ -135,7 +137,7 @@ def make_train_config(args: argparse.Namespace) -> dict[str, Any]:
     _check_algo_kwargs(o["algo"], hp, env_kwargs, max_steps)
     first_train, first_eval = seeds.train_seed(seed), seeds.eval_seed(seed)
     return {
-        "command": [os.path.basename(sys.argv[0])] + sys.argv[1:],
+        "command": getattr(args, "command", None) or ["hydrofoil-train"] + sys.argv[1:],
         "framework": o["framework"], "algo": o["algo"], "control": o["control"],
         "sea_state": sea_state, "randomize_sea_states": list(rand) if rand else None,
         "timesteps": timesteps, "n_envs": n_envs, "seed": seed,
@@ -262,12 +264,16 @@ def _train_sb3(config: dict[str, Any], run_dir: str, *, resume: bool, progress_b
     t0, start_steps = time.time(), int(model.num_timesteps)
     started = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
     interrupted = False
+    previous = _stop_on_sigterm()
     try:
         if remaining > 0:
             model.learn(total_timesteps=remaining, callback=callbacks, progress_bar=progress_bar,
                         reset_num_timesteps=not resume, tb_log_name=algo.upper())
     except KeyboardInterrupt:
         interrupted = True
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
     write_checkpoint(model, run_dir, replay_buffer=off_policy)
     if not interrupted:
         save_model_atomic(model, os.path.join(run_dir, "final_model.zip"))
@@ -291,6 +297,17 @@ def _train_sb3(config: dict[str, Any], run_dir: str, *, resume: bool, progress_b
     return state
 
 
+def _stop_on_sigterm():
+    """SIGTERM stops training like Ctrl-C (checkpoint written, ``--resume`` continues); returns the old handler."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def handler(signum, frame):
+        raise KeyboardInterrupt("SIGTERM")
+
+    return signal.signal(signal.SIGTERM, handler)
+
+
 def _write_acs_reference(eval_env, config: dict[str, Any], run_dir: str) -> None:
     """Residual runs: the held-out episodes flown with a zero residual (= the ACS alone), for the curve."""
     import numpy as np
@@ -312,6 +329,7 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = build_parser()
     args = parser.parse_args(argv)
+    args.command = ["hydrofoil-train"] + (sys.argv[1:] if argv is None else list(argv))
     try:
         if args.resume is not None:
             config, run_dir = _resume_config(args)
@@ -352,7 +370,7 @@ def _resume_config(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     if args.timesteps is not None:
         config["timesteps"] = _int_in("--timesteps", args.timesteps, 1, MAX_TIMESTEPS)
         config.setdefault("resumes", []).append({"timesteps": config["timesteps"],
-                                                 "command": [os.path.basename(sys.argv[0])] + sys.argv[1:]})
+                                                 "command": args.command})
         write_json_atomic(path, config)
     return config, run_dir
 

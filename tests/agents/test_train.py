@@ -168,3 +168,27 @@ def test_bad_hyperparameter_values_fail_before_the_run(tmp_path, capsys, setting
         main(["--set", setting, "--timesteps", "64", "--out", str(tmp_path / "run"), "--no-progress-bar"])
     assert needle in capsys.readouterr().err
     assert not (tmp_path / "run").exists()
+
+
+def test_sigterm_stops_with_a_checkpoint_and_resume_finishes(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "agents.train", "--timesteps", "1000000", "--seed", "2", "--out", str(out), *TINY]
+    env = {**os.environ, "PYTHONPATH": os.getcwd() + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while not (out / "checkpoint.zip").exists() and time.time() < deadline:
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    state = json.load(open(out / "run_state.json"))
+    done = state["num_timesteps"]
+    assert 128 <= done < 1_000_000 and state["segments"][0]["interrupted"]
+    assert PPO.load(out / "checkpoint.zip", device="cpu").num_timesteps == done
+    assert main(["--resume", str(out), "--timesteps", str(done + 128), "--no-progress-bar"]) == 0
+    assert json.load(open(out / "run_state.json"))["num_timesteps"] == done + 128
