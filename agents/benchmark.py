@@ -114,6 +114,9 @@ def run_cell(cell: dict[str, Any]) -> dict[str, Any]:
     c = cell["controller"]
     kw: dict[str, Any] = {}
     if c == "model":
+        import torch
+
+        torch.set_num_threads(1)  # a 64x64 MLP per 0.05 s step: extra threads only cost (2x wall time measured)
         kw = {"sb3_control": cell["sb3_control"], "residual_scale": cell["residual_scale"],
               "acs_tuning": cell["acs_tuning"]}
     t0 = time.process_time()

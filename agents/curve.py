@@ -28,6 +28,17 @@ def load_monitor(run_dir: str) -> tuple[np.ndarray, np.ndarray]:
     return np.cumsum(np.asarray(lens, dtype=np.int64)), np.asarray(rets)
 
 
+def _title(run_dir: str) -> str:
+    path = os.path.join(run_dir, "config.json")
+    if not os.path.exists(path):
+        return f"training curve: {os.path.basename(os.path.abspath(run_dir))}"
+    with open(path, encoding="utf-8") as f:
+        c = json.load(f)
+    ss = c.get("randomize_sea_states")
+    sea = f"SS {ss[0]}-{ss[1]} random" if ss else f"SS {c.get('sea_state')}"
+    return f"{c['algo'].upper()} {c['control']}, {sea}, {c['n_envs']} envs, seed {c['seed']}"
+
+
 def plot_training_curve(run_dir: str, out: str | None = None) -> str:
     """Write the curve PNG (returns its path)."""
     import matplotlib
@@ -65,7 +76,7 @@ def plot_training_curve(run_dir: str, out: str | None = None) -> str:
     if ax2.get_legend_handles_labels()[0]:
         ax2.legend(fontsize=8)
     ax2.grid(alpha=0.3)
-    fig.suptitle(f"training curve: {os.path.basename(os.path.abspath(run_dir))}")
+    fig.suptitle(_title(run_dir))
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)

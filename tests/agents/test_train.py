@@ -192,3 +192,14 @@ def test_sigterm_stops_with_a_checkpoint_and_resume_finishes(tmp_path):
     assert PPO.load(out / "checkpoint.zip", device="cpu").num_timesteps == done
     assert main(["--resume", str(out), "--timesteps", str(done + 128), "--no-progress-bar"]) == 0
     assert json.load(open(out / "run_state.json"))["num_timesteps"] == done + 128
+
+
+def test_atomic_write_replaces_whole_file_with_normal_permissions(tmp_path):
+    from agents.atomic import write_bytes_atomic
+
+    path = tmp_path / "f.bin"
+    write_bytes_atomic(str(path), b"old")
+    write_bytes_atomic(str(path), b"new contents")
+    assert path.read_bytes() == b"new contents"
+    assert os.stat(path).st_mode & 0o044 == 0o044
+    assert os.listdir(tmp_path) == ["f.bin"]
