@@ -229,6 +229,11 @@ def markdown_table(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+def _heading_name(hd: float) -> str:
+    names = {0.0: "head seas", 90.0: "beam seas", 180.0: "following seas"}
+    return names.get(abs(float(hd)), "oblique seas")
+
+
 def plot_rows(rows: list[dict[str, Any]], out: str) -> str:
     """Bar chart PNG: RMS steering-station acceleration (mean +- std) per sea state, one panel per heading."""
     import matplotlib
@@ -255,7 +260,7 @@ def plot_rows(rows: list[dict[str, Any]], out: str) -> str:
                             fontsize=8, color="r")
         ax.set_xticks(x, [str(s) for s in states])
         ax.set_xlabel("sea state")
-        ax.set_title(f"heading {hd:g} deg ({'head' if hd == 0 else 'following' if abs(hd) == 180 else 'oblique'})")
+        ax.set_title(f"heading {hd:g} deg ({_heading_name(hd)})")
         ax.set_yscale("log")
         ax.grid(alpha=0.3, axis="y", which="both")
     axes[0][0].set_ylabel("RMS steering-station a_z [m/s$^2$]")
