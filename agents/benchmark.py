@@ -33,6 +33,7 @@ import numpy as np
 from hydrofoil_env.validation import check_choice, check_range
 
 from . import seeds
+from .checks import sea_state as check_sea_state
 
 __all__ = ["CONTROLLERS", "aggregate", "main", "make_cells", "markdown_table", "plot_rows", "run_cell", "run_cells"]
 
@@ -78,7 +79,7 @@ def make_cells(*, model: str | None, sea_states: Iterable[int | str], headings: 
         if model is None or not os.path.isfile(model):
             raise ValueError(f"--model must be the path of a saved SB3 model (.zip), got {model!r}")
         settings = model_settings(model, control)
-    states = [_sea_state(s) for s in sea_states]
+    states = [check_sea_state("--sea-states", s) for s in sea_states]
     hdgs = [check_range("--headings", h, -180.0, 180.0, unit="deg") for h in headings]
     if not states or not hdgs:
         raise ValueError("--sea-states and --headings need at least one value each")
@@ -93,17 +94,6 @@ def make_cells(*, model: str | None, sea_states: Iterable[int | str], headings: 
                         cell.update(model=os.path.abspath(model), **settings)
                     cells.append(cell)
     return cells
-
-
-def _sea_state(v: Any) -> int | str:
-    from hydrofoil_env.sea.sea_states import sea_state_hs_tp
-
-    s = int(v) if isinstance(v, str) and v.strip().isdigit() else v
-    try:
-        sea_state_hs_tp(s)
-    except (ValueError, KeyError, TypeError):
-        raise ValueError(f"--sea-states must be presets 0-8 or upper-N, got {v!r}") from None
-    return s
 
 
 def run_cell(cell: dict[str, Any]) -> dict[str, Any]:

@@ -16,6 +16,8 @@ periodic evaluation; the benchmark seeds are the same for every controller and e
 
 from __future__ import annotations
 
+from .checks import int_in
+
 __all__ = ["BENCHMARK_BASE", "EVAL_BASE", "MAX_RUN_SEED", "MAX_STREAMS", "benchmark_seeds", "eval_seed", "train_seed"]
 
 MAX_RUN_SEED = 999_999
@@ -28,15 +30,9 @@ EVAL_BASE = 1_000_000_000
 BENCHMARK_BASE = 2_000_000_000
 
 
-def _check(name: str, value: int, hi: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or not 0 <= value <= hi:
-        raise ValueError(f"{name} must be an integer in [0, {hi}], got {value!r}")
-    return value
-
-
 def train_seed(seed: int) -> int:
     """Seed of training sub-env 0 of run seed ``seed`` (sub-env i gets this + i)."""
-    return _check("--seed", seed, MAX_RUN_SEED) * MAX_STREAMS
+    return int_in("--seed", seed, 0, MAX_RUN_SEED) * MAX_STREAMS
 
 
 def eval_seed(seed: int) -> int:
@@ -46,7 +42,5 @@ def eval_seed(seed: int) -> int:
 
 def benchmark_seeds(n: int) -> list[int]:
     """The ``n`` benchmark seeds (identical for every controller and model)."""
-    _check("--seeds", n, MAX_STREAMS)
-    if n < 1:
-        raise ValueError(f"--seeds must be an integer in [1, {MAX_STREAMS}], got {n!r}")
+    int_in("--seeds", n, 1, MAX_STREAMS)
     return [BENCHMARK_BASE + k for k in range(n)]

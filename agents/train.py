@@ -29,6 +29,8 @@ from typing import Any
 from hydrofoil_env.validation import check_choice
 
 from . import hparams, seeds
+from .checks import int_in
+from .checks import sea_state as check_sea_state
 
 __all__ = ["FRAMEWORKS", "build_parser", "main", "make_train_config", "train"]
 
@@ -77,23 +79,6 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _int_in(name: str, v: Any, lo: int, hi: int) -> int:
-    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
-        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {v!r}")
-    return v
-
-
-def _sea_state(v: Any) -> int | str:
-    from hydrofoil_env.sea.sea_states import sea_state_hs_tp
-
-    s = int(v) if isinstance(v, str) and v.strip().isdigit() else v
-    try:
-        sea_state_hs_tp(s)
-    except (ValueError, KeyError, TypeError):
-        raise ValueError(f"--sea-state must be a preset 0-8 or upper-N, got {v!r}") from None
-    return s
-
-
 def _randomized(v: list[int] | None) -> tuple[int, int] | None:
     if v is None:
         return None
@@ -111,15 +96,15 @@ def make_train_config(args: argparse.Namespace) -> dict[str, Any]:
     check_choice("--framework", o["framework"], FRAMEWORKS)
     check_choice("--algo", o["algo"], hparams.ALGOS)
     check_choice("--control", o["control"], CONTROLS)
-    sea_state = _sea_state(o["sea_state"])
+    sea_state = check_sea_state("--sea-state", o["sea_state"])
     rand = _randomized(o["randomize_sea_states"])
-    timesteps = _int_in("--timesteps", o["timesteps"], 1, MAX_TIMESTEPS)
-    n_envs = _int_in("--n-envs", o["n_envs"], 1, seeds.MAX_STREAMS)
-    seed = _int_in("--seed", o["seed"], 0, seeds.MAX_RUN_SEED)
-    eval_freq = _int_in("--eval-freq", o["eval_freq"], 0, MAX_TIMESTEPS)
-    n_eval = _int_in("--n-eval-episodes", o["n_eval_episodes"], 1, seeds.MAX_STREAMS)
-    ckpt = _int_in("--checkpoint-freq", o["checkpoint_freq"], 1, MAX_TIMESTEPS)
-    threads = _int_in("--threads", o["threads"], 1, 64)
+    timesteps = int_in("--timesteps", o["timesteps"], 1, MAX_TIMESTEPS)
+    n_envs = int_in("--n-envs", o["n_envs"], 1, seeds.MAX_STREAMS)
+    seed = int_in("--seed", o["seed"], 0, seeds.MAX_RUN_SEED)
+    eval_freq = int_in("--eval-freq", o["eval_freq"], 0, MAX_TIMESTEPS)
+    n_eval = int_in("--n-eval-episodes", o["n_eval_episodes"], 1, seeds.MAX_STREAMS)
+    ckpt = int_in("--checkpoint-freq", o["checkpoint_freq"], 1, MAX_TIMESTEPS)
+    threads = int_in("--threads", o["threads"], 1, 64)
     if args.out is None:
         raise ValueError("--out RUN_DIR is required (or --resume RUN_DIR)")
     if os.path.exists(args.out) and (not os.path.isdir(args.out) or os.listdir(args.out)):
@@ -131,7 +116,7 @@ def make_train_config(args: argparse.Namespace) -> dict[str, Any]:
     if clash:
         raise ValueError(f"env_kwargs must not set {clash}: use --control / --sea-state / --randomize-sea-states "
                          "and the max_episode_steps hyperparameter")
-    max_steps = _int_in("max_episode_steps", hp.get("max_episode_steps", 1000), 1, 10**7)
+    max_steps = int_in("max_episode_steps", hp.get("max_episode_steps", 1000), 1, 10**7)
     env_kwargs.update(control=o["control"], sea_state=list(rand) if rand else sea_state)
     _check_env_kwargs(env_kwargs, max_steps)
     _check_algo_kwargs(o["algo"], hp, env_kwargs, max_steps)
@@ -368,7 +353,7 @@ def _resume_config(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     with open(path, encoding="utf-8") as f:
         config = json.load(f)
     if args.timesteps is not None:
-        config["timesteps"] = _int_in("--timesteps", args.timesteps, 1, MAX_TIMESTEPS)
+        config["timesteps"] = int_in("--timesteps", args.timesteps, 1, MAX_TIMESTEPS)
         config.setdefault("resumes", []).append({"timesteps": config["timesteps"],
                                                  "command": args.command})
         write_json_atomic(path, config)

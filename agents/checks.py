@@ -1,0 +1,26 @@
+"""Command-line value checks shared by ``hydrofoil-train`` and ``hydrofoil-benchmark`` (errors name the option)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+__all__ = ["int_in", "sea_state"]
+
+
+def int_in(name: str, v: Any, lo: int, hi: int) -> int:
+    """``v`` if it is an integer in [lo, hi], else ``ValueError`` naming ``name``."""
+    if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {v!r}")
+    return v
+
+
+def sea_state(name: str, v: Any) -> int | str:
+    """A sea-state preset (0-8 as int, or ``"upper-N"``), else ``ValueError`` naming ``name``."""
+    from hydrofoil_env.sea.sea_states import sea_state_hs_tp
+
+    s = int(v) if isinstance(v, str) and v.strip().isdigit() else v
+    try:
+        sea_state_hs_tp(s)
+    except (ValueError, KeyError, TypeError):
+        raise ValueError(f"{name} must be a preset 0-8 or upper-N, got {v!r}") from None
+    return s
