@@ -20,6 +20,7 @@ terminated it) keeps flying in the evaluator, so its RMS includes the crash.
 from __future__ import annotations
 
 import argparse
+import glob
 import hashlib
 import json
 import os
@@ -30,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from baselines.sweep import CellFailure, add_sweep_args, format_failures, sweep_map
 from hydrofoil_env.validation import check_choice, check_range
 
 from . import seeds
@@ -76,8 +78,9 @@ def make_cells(*, model: str | None, sea_states: Iterable[int | str], headings: 
         raise ValueError(f"--controllers must be distinct names from {', '.join(CONTROLLERS)}, got {controllers}")
     settings: dict[str, Any] = {}
     if "model" in controllers:
-        if model is None or not os.path.isfile(model):
-            raise ValueError(f"--model must be the path of a saved SB3 model (.zip), got {model!r}")
+        if model is None or not (os.path.isfile(model) or os.path.isdir(model)):
+            raise ValueError(f"--model must be the path of a saved SB3 model (.zip) or an RLlib checkpoint folder, "
+                             f"got {model!r}")
         settings = model_settings(model, control)
     states = [check_sea_state("--sea-states", s) for s in sea_states]
     hdgs = [check_range("--headings", h, -180.0, 180.0, unit="deg") for h in headings]
@@ -123,8 +126,12 @@ def run_cell(cell: dict[str, Any]) -> dict[str, Any]:
 def _cell_key(cell: dict[str, Any]) -> str:
     h = hashlib.sha256(json.dumps(cell, sort_keys=True).encode())
     if cell["controller"] == "model":
-        with open(cell["model"], "rb") as f:
-            h.update(hashlib.sha256(f.read()).digest())
+        model = cell["model"]
+        files = sorted(glob.glob(os.path.join(model, "**", "module_state*"), recursive=True)) if os.path.isdir(
+            model) else [model]
+        for name in files:
+            with open(name, "rb") as f:
+                h.update(hashlib.sha256(f.read()).digest())
     return h.hexdigest()[:24]
 
 
@@ -155,7 +162,7 @@ def run_cells(cells: list[dict[str, Any]], *, map_fn: Callable = map, progress: 
             bar = None
     for i, r in zip(todo, map_fn(run_cell, [cells[i] for i in todo]), strict=True):
         results[i] = r
-        if cache_dir:
+        if cache_dir and not isinstance(r, CellFailure):
             write_json_atomic(os.path.join(cache_dir, _cell_key(cells[i]) + ".json"), r)
         if bar is not None:
             bar.update(1)
@@ -283,6 +290,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", default=None, help="write the bar chart to this PNG")
     p.add_argument("--cache-dir", default=None, help="reuse / store each run's result here")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_sweep_args(p)
     return p
 
 
@@ -296,11 +304,17 @@ def main(argv: list[str] | None = None) -> int:
         cells = make_cells(model=args.model, sea_states=args.sea_states, headings=args.headings, n_seeds=args.seeds,
                            duration_s=args.duration_s, sea=args.sea, speed_kn=args.speed_kn, warmup_s=args.warmup_s,
                            controllers=args.controllers, control=args.control)
+        map_fn = sweep_map(args, progress=not args.no_progress, desc="hydrofoil-benchmark")
     except ValueError as exc:
         parser.error(str(exc))
     t0 = time.time()
-    results = run_cells(cells, progress=not args.no_progress, cache_dir=args.cache_dir)
+    results = run_cells(cells, map_fn=map_fn, progress=False, cache_dir=args.cache_dir)
     wall = time.time() - t0
+    report = format_failures(results)
+    if report:
+        print(report, file=sys.stderr)
+    failed = [r for r in results if isinstance(r, CellFailure)]
+    results = [r for r in results if not isinstance(r, CellFailure)]
     rows = aggregate(results)
     table = markdown_table(rows)
     print(table)
@@ -315,7 +329,7 @@ def main(argv: list[str] | None = None) -> int:
         write_bytes_atomic(args.markdown, (table + "\n").encode())
     if args.plot:
         plot_rows(rows, args.plot)
-    return 0
+    return 1 if failed else 0
 
 
 if __name__ == "__main__":

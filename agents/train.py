@@ -34,8 +34,9 @@ from .checks import sea_state as check_sea_state
 
 __all__ = ["FRAMEWORKS", "build_parser", "main", "make_train_config", "train"]
 
-FRAMEWORKS = ("sb3",)
-"""Training back ends (``--framework``)."""
+FRAMEWORKS = ("sb3", "rllib")
+"""Training back ends (``--framework``): stable-baselines3, or RLlib PPO (:func:`agents.rllib.train_rllib`,
+the [ray] extra)."""
 
 CONTROLS = ("residual", "direct")
 DEFAULTS: dict[str, Any] = {
@@ -95,6 +96,8 @@ def make_train_config(args: argparse.Namespace) -> dict[str, Any]:
     o = {k: (getattr(args, k) if getattr(args, k) is not None else d) for k, d in DEFAULTS.items()}
     check_choice("--framework", o["framework"], FRAMEWORKS)
     check_choice("--algo", o["algo"], hparams.ALGOS)
+    if o["framework"] == "rllib" and o["algo"] != "ppo":
+        raise ValueError(f"--algo must be ppo with --framework rllib, got {o['algo']!r}")
     check_choice("--control", o["control"], CONTROLS)
     sea_state = check_sea_state("--sea-state", o["sea_state"])
     rand = _randomized(o["randomize_sea_states"])
@@ -199,7 +202,25 @@ def make_vec_env(config: dict[str, Any], n_envs: int, *, full_info: bool = False
 def train(config: dict[str, Any], run_dir: str, *, resume: bool = False, progress_bar: bool = True) -> dict[str, Any]:
     """Train (or continue) the run of ``config`` in ``run_dir``; returns its ``run_state``."""
     check_choice("framework", config["framework"], FRAMEWORKS)
+    if config["framework"] == "rllib":
+        return _train_rllib(config, run_dir, resume=resume)
     return _train_sb3(config, run_dir, resume=resume, progress_bar=progress_bar)
+
+
+def _train_rllib(config: dict[str, Any], run_dir: str, *, resume: bool) -> dict[str, Any]:
+    """RLlib PPO on the run's env settings: ``ceil(timesteps / 4000)`` iterations, ``--n-envs`` env runners."""
+    if resume:
+        raise ValueError("--resume is not supported with --framework rllib (start a new run)")
+    from .rllib import train_rllib
+
+    batch = 4000
+    env_config = dict(config["env_kwargs"], max_episode_steps=config["max_episode_steps"])
+    t0 = time.time()
+    res = train_rllib(out=run_dir, algo="ppo", iterations=-(-config["timesteps"] // batch), env_config=env_config,
+                      num_env_runners=config["n_envs"], train_batch_size=batch, seed=config["seed"])
+    wall = round(time.time() - t0, 1)
+    return {"num_timesteps": len(res["iterations"]) * batch, "checkpoint": res["checkpoint"],
+            "segments": [{"wall_s": wall}], "wall_s_total": wall}
 
 
 def _train_sb3(config: dict[str, Any], run_dir: str, *, resume: bool, progress_bar: bool) -> dict[str, Any]:

@@ -127,6 +127,7 @@ def _grid(args: argparse.Namespace) -> list[dict[str, Any]]:
             heading=hd * DEG, speed=sp * KNOT, duration=args.duration_s, dt=args.dt, control_dt=args.control_dt_s,
             seed=args.seed, acs_tuning=args.acs_tuning, warmup=args.warmup_s, n_components=args.n_components,
             turn_rate=None if args.turn_rate_dps is None else args.turn_rate_dps * DEG, turn_start=args.turn_start_s,
+            sb3_control=args.sb3_control,
         )
         if args.sea == "regular":
             kw.update(wave_height=args.wave_height_ft * FOOT, wave_length=args.wave_length_ft * FOOT)

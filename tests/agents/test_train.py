@@ -136,6 +136,7 @@ def test_yaml_files_build_every_algorithm():
     (["--set", "policy_kwargs.activation_fn=sigmoid"], "activation_fn"),
     (["--hyperparams", "/no/such.yml"], "--hyperparams"),
     (["--framework", "jax"], "--framework"),
+    (["--framework", "rllib", "--algo", "sac"], "--algo"),
 ])
 def test_bad_arguments_name_the_parameter(tmp_path, capsys, argv, needle):
     steps = [] if "--timesteps" in argv else ["--timesteps", "64"]

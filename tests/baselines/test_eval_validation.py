@@ -17,3 +17,11 @@ def test_turn_start_outside_the_run_names_it(turn_start):
 def test_control_period_must_be_whole_physics_steps():
     with pytest.raises(ValueError, match="control_dt"):
         evaluate(sea="calm", duration=10.0, dt=0.03, control_dt=0.05)
+
+
+def test_sb3_control_reaches_the_evaluator():
+    from baselines.cli_eval import _grid, build_parser
+
+    for mode in ("direct", "residual"):
+        args = build_parser().parse_args(["--controller", "some/model.zip", "--sb3-control", mode])
+        assert {kw["sb3_control"] for kw in _grid(args)} == {mode}

@@ -11,6 +11,27 @@ EVAL_GRID = ["--sea", "spectral", "--sea-state", "3", "upper-4", "--heading-deg"
 """The 2 x 2 hydrofoil-eval grid of the equality tests (spectral sea: a bit-reproducible generator)."""
 
 
+SUPERPOSE_GRID = ["--sea", "spectral", "--heading-deg", "0", "30", "--seed", "1", "--duration-s", "24", "--segment-s",
+                  "6", "--warmup-s", "2", "--frequencies-hz", "0.8", "1.6", "--settle-s", "5", "--no-linearity-check",
+                  "--no-progress"]
+"""The 2-case hydrofoil-superpose grid of the equality test."""
+
+
+def cli_in_fresh_process(module: str, argv: list[str]) -> None:
+    """Run ``python -m module argv`` in a new process (as the pool and Ray workers are), failing on a non-zero exit.
+
+    Why the serial references run in a fresh process: a process that compiles the numba kernels
+    itself (cold cache) can differ in the last bits from processes that load them from the cache
+    (measured: a 20-s spectral-sea flight, fresh compile vs cached, differs at ~1e-16; cause not
+    found). The workers always load from the cache, so the comparison is like with like; the
+    first call warms the cache with the same grid.
+    """
+    import subprocess
+    import sys
+
+    subprocess.run([sys.executable, "-m", module, *argv], check=True, stdout=subprocess.DEVNULL)
+
+
 def seeded_draw(cell: dict) -> dict:
     """A seeded random draw and the worker's pid."""
     rng = np.random.default_rng(cell["seed"])

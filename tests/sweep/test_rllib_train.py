@@ -56,3 +56,14 @@ def test_bad_arguments(tmp_path, capsys):
         main(["--out", str(tmp_path / "x"), "--iterations", "-2"])
     assert e.value.code == 2 and "iterations" in capsys.readouterr().err
     assert "--num-env-runners" in build_parser().format_help()
+
+
+def test_hydrofoil_train_framework_rllib_writes_a_loadable_checkpoint(tmp_path, ray_local):
+    from agents.train import main as train_main
+
+    run = tmp_path / "rl"
+    assert train_main(["--framework", "rllib", "--control", "direct", "--timesteps", "100", "--n-envs", "1",
+                       "--set", "max_episode_steps=50", "--out", str(run), "--no-progress-bar"]) == 0
+    policy = load_rllib_policy(run / "checkpoint")
+    action, _ = policy.predict(np.zeros(16, np.float32))
+    assert action.shape == (4,)

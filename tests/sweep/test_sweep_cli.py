@@ -16,10 +16,18 @@ def run_eval(tmp_path, name, *extra):
     return rc, out.read_text()
 
 
+def serial_eval_json(tmp_path) -> str:
+    """The grid run serially in fresh processes (see ``sweepcells.cli_in_fresh_process``)."""
+    out = tmp_path / "serial.json"
+    for _ in range(2):  # the first run warms the numba cache the workers load
+        sweepcells.cli_in_fresh_process("baselines.cli_eval", GRID + ["--workers", "1", "--json", str(out)])
+    return out.read_text()
+
+
 def test_eval_grid_same_json_serial_and_two_workers(tmp_path):
-    rc1, serial = run_eval(tmp_path, "serial", "--workers", "1")
+    serial = serial_eval_json(tmp_path)
     rc2, pooled = run_eval(tmp_path, "pool", "--workers", "2")
-    assert rc1 == rc2 == 0
+    assert rc2 == 0
     assert pooled == serial
     runs = json.loads(serial)["runs"]
     assert [(r["sea_state"], r["heading_deg"]) for r in runs] == [("3", 0.0), ("3", 180.0), ("upper-4", 0.0),
@@ -65,13 +73,15 @@ def test_ray_backend_without_ray_is_a_clear_usage_error(monkeypatch, capsys):
 
 
 def test_superpose_grid_same_json_serial_and_two_workers(tmp_path):
-    argv = ["--sea", "spectral", "--heading-deg", "0", "30", "--seed", "1", "--duration-s", "24", "--segment-s", "6",
-            "--warmup-s", "2", "--frequencies-hz", "0.8", "1.6", "--settle-s", "5", "--no-linearity-check",
-            "--no-progress"]
     docs = []
     for w in ("1", "2"):
         out = tmp_path / f"s{w}.json"
-        assert superpose_main(argv + ["--workers", w, "--json", str(out)]) == 0
+        if w == "1":  # serial reference in fresh processes, the first warming the cache
+            for _ in range(2):
+                sweepcells.cli_in_fresh_process("baselines.superpose", sweepcells.SUPERPOSE_GRID
+                                                + ["--workers", w, "--json", str(out)])
+        else:
+            assert superpose_main(sweepcells.SUPERPOSE_GRID + ["--workers", w, "--json", str(out)]) == 0
         doc = json.loads(out.read_text())
         for case in doc["cases"]:
             case["meta"].pop("wall_time_s")

@@ -13,7 +13,8 @@ GRID = sweepcells.EVAL_GRID
 
 def test_eval_grid_same_json_serial_and_on_ray(tmp_path, ray_local):
     serial, on_ray = tmp_path / "serial.json", tmp_path / "ray.json"
-    assert eval_main(GRID + ["--workers", "1", "--json", str(serial)]) == 0
+    for _ in range(2):  # serial reference in fresh processes, like the Ray workers (sweepcells.cli_in_fresh_process)
+        sweepcells.cli_in_fresh_process("baselines.cli_eval", GRID + ["--workers", "1", "--json", str(serial)])
     assert eval_main(GRID + ["--backend", "ray", "--json", str(on_ray)]) == 0
     assert on_ray.read_text() == serial.read_text()
     assert len(json.loads(on_ray.read_text())["runs"]) == 4
