@@ -273,7 +273,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="hydrofoil-benchmark", formatter_class=argparse.ArgumentDefaultsHelpFormatter,
                                 description="A trained model vs the ACS and trim held (none), by RMS steering-station "
                                             "vertical acceleration per sea state and heading, on fixed seeds.")
-    p.add_argument("--model", default=None, help="saved SB3 model (.zip), e.g. RUN_DIR/best_model.zip")
+    p.add_argument("--model", default=None,
+                   help="saved SB3 model (.zip), e.g. RUN_DIR/best_model.zip, or an RLlib checkpoint folder")
     p.add_argument("--control", default=None, choices=["residual", "direct"],
                    help="how the model acts (default: from config.json beside the model)")
     p.add_argument("--controllers", nargs="+", default=list(CONTROLLERS), help="subset of model acs none")
