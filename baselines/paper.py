@@ -189,7 +189,7 @@ def summary_markdown(cases: dict[str, EvalResult], grid: list[EvalResult] | None
 
 def main(argv: list[str] | None = None) -> int:
     """Console entry point: ``hydrofoil-paper --out DIR``."""
-    p = argparse.ArgumentParser(prog="hydrofoil-paper", description="Regenerate the paper's Figs 2-7 and a markdown "
+    p = argparse.ArgumentParser(prog="hydrofoil-paper", description="Regenerate the paper's Figs 2-10 and a markdown "
                                 "summary with our numbers beside the paper's.",
                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("--out", default="paper_figs", help="output folder")
@@ -199,6 +199,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--turn-rate-dps", type=float, default=4.0, help="helm yaw-rate command of the turn [deg/s]")
     p.add_argument("--quick", action="store_true", help="skip the spectral-sea, paper-tuning and none runs")
     p.add_argument("--json", default=None, help="write all runs' metrics here")
+    p.add_argument("--no-superposition", action="store_true",
+                   help="skip Figs 8-10 (linear superposition vs the random-sea run, as hydrofoil-superpose)")
     args = p.parse_args(argv)
     if not (math.isfinite(args.duration_s) and 60.0 <= args.duration_s <= 1e5):
         p.error(f"--duration-s must be in [60, 1e5] s, got {args.duration_s}")
@@ -233,7 +235,22 @@ def main(argv: list[str] | None = None) -> int:
     turn = turn_case(turn_rate_dps=args.turn_rate_dps, duration=10.0 + 360.0 / abs(args.turn_rate_dps) + 10.0)
     plot_run(turn, args.out)
     md = summary_markdown(cases, grid, turn)
-    md += f"\nWall time {time.perf_counter() - started:.0f} s. Figures in this folder (fig2-fig7 PNG).\n"
+    figs = "fig2-fig7"
+    sup = None
+    if not args.no_superposition:
+        from .superpose import plot_superposition, superpose
+
+        print("hydrofoil-paper: linear superposition (Figs 8-10)", file=sys.stderr)
+        sup = superpose("acs", sea="shaped_noise", sea_state="upper-4", seed=args.seed, duration=args.duration_s,
+                        segment_s=min(60.0, args.duration_s / 4.0))  # Welch segments: 60 s, or 4 per record
+        plot_superposition(sup, args.out)
+        md += ("\n## Linear superposition (Figs 8-10; `hydrofoil-superpose --controller acs --sea-state upper-4`)\n\n"
+               "| response | max abs error < 1 Hz, unflagged [dB] | paper |\n|---|---|---|\n")
+        for name, r in sup["json"]["responses"].items():
+            v = r["max_abs_error_db_below_1hz"]
+            md += f"| {name} | {'-' if v is None else f'{v:.2f}'} | +-3 dB (except where broached) |\n"
+        figs = "fig2-fig10"
+    md += f"\nWall time {time.perf_counter() - started:.0f} s. Figures in this folder ({figs} PNG).\n"
     with open(os.path.join(args.out, "summary.md"), "w") as fh:
         fh.write(md)
     print(md)
@@ -242,6 +259,8 @@ def main(argv: list[str] | None = None) -> int:
 
         allruns = {"cases": {k: r.metrics for k, r in cases.items()}, "regular": [r.metrics for r in grid],
                    "turn": turn.metrics}
+        if sup is not None:
+            allruns["superposition"] = sup["json"]
         with open(args.json, "w") as fh:
             json.dump(_jsonable(allruns), fh, indent=2)
     return 0
