@@ -553,20 +553,9 @@ def acs_command_reference(p: AcsParams, state: np.ndarray, measured: np.ndarray,
     Raises:
         ValueError: for shape mismatches or a non-positive ``dt``.
     """
-    x = np.asarray(state, dtype=float)
-    y = np.asarray(measured, dtype=float)
-    sp = np.asarray(setpoint, dtype=float)
-    if x.ndim != 2 or x.shape[1] != NS_ACS:
-        raise ValueError(f"state must have shape (n, {NS_ACS}), got {np.shape(state)}")
+    x, y, sp, dt = _check_inputs(state, measured, setpoint, dt)
     n = x.shape[0]
-    if y.shape != (n, N_MEASURED):
-        raise ValueError(f"measured must have shape ({n}, {N_MEASURED}), got {np.shape(measured)}")
-    if sp.ndim == 1:
-        sp = sp[None, :]
-    if sp.shape[1] != 3 or sp.shape[0] not in (1, n):
-        raise ValueError(f"setpoint must have shape (3,) or ({n}, 3), got {np.shape(setpoint)}")
     sp = np.broadcast_to(sp, (n, 3))
-    dt = check_range("dt", dt, 0.0, 1.0, lo_open=True, unit="s")
 
     phi, theta = y[:, M_PHI], y[:, M_THETA]
     p_rate, q_rate, r_rate = y[:, M_P], y[:, M_Q], y[:, M_R]
