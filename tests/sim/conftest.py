@@ -26,6 +26,16 @@ def regular_head_sea(n=1, height=5 * FOOT, length=75 * FOOT, phase=0.0, heading_
                            np.full((n, 1), -k * np.sin(heading_ky)), ph.copy())
 
 
+def random_head_seas(n, rng):
+    """Three random Airy components per craft from within 0.5 rad of head seas (a (n, 3) components view)."""
+    amp = rng.uniform(0.05, 0.4, (n, 3))
+    omega = rng.uniform(0.8, 2.0, (n, 3))
+    k = omega**2 / 9.80665
+    head = rng.uniform(-0.5, 0.5, (n, 3)) + np.pi
+    sea = components_view(amp, omega, k * np.cos(head), k * np.sin(head), rng.uniform(0, 2 * np.pi, (n, 3)))
+    return sea
+
+
 def encounter_hz(speed, length=75 * FOOT):
     k = 2 * np.pi / length
     w = np.sqrt(G * k)

@@ -1,7 +1,7 @@
 """RK4 order of convergence and batch-vs-single equality."""
 
 import numpy as np
-from conftest import regular_head_sea
+from conftest import random_head_seas, regular_head_sea
 
 from hydrofoil_env.constants import DEG
 from hydrofoil_env.sea.core_view import components_view
@@ -47,11 +47,7 @@ def test_rk4_error_at_chosen_step_is_small(model, trimmed):
 def test_batch_of_64_equals_64_single_runs(model, trimmed):
     n = 64
     rng = np.random.default_rng(7)
-    amp = rng.uniform(0.05, 0.4, (n, 3))
-    omega = rng.uniform(0.8, 2.0, (n, 3))
-    k = omega**2 / 9.80665
-    head = rng.uniform(-0.5, 0.5, (n, 3)) + np.pi
-    sea = components_view(amp, omega, k * np.cos(head), k * np.sin(head), rng.uniform(0, 2 * np.pi, (n, 3)))
+    sea = random_head_seas(n, rng)
     x = np.repeat(trimmed.state.x, n, axis=0)
     x[:, 2] += rng.uniform(-0.2, 0.2, n)
     x[:, 3] += rng.uniform(-0.01, 0.01, n)
@@ -60,8 +56,7 @@ def test_batch_of_64_equals_64_single_runs(model, trimmed):
     cmd[:, :4] += rng.uniform(-0.02, 0.02, (n, 4))
     batch, (rx, ra, rd) = advance(model, CoreState(x, aux), cmd, sea, 0.0, 0.01, 200, record=True)
     for i in range(n):
-        one = components_view(amp[i:i + 1], omega[i:i + 1], k[i:i + 1] * np.cos(head[i:i + 1]),
-                              k[i:i + 1] * np.sin(head[i:i + 1]), sea.phase[i:i + 1])
+        one = components_view(*(f[i:i + 1] for f in sea[1:6]))
         single, (sx, sa, sd) = advance(model, CoreState(x[i:i + 1], aux[i:i + 1]), cmd[i], one, 0.0, 0.01, 200,
                                        record=True)
         assert np.array_equal(single.x[0], batch.x[i])

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from conftest import regular_head_sea
+from conftest import random_head_seas, regular_head_sea
 
 from hydrofoil_env.constants import DEG
 from hydrofoil_env.sea.core_view import components_view
@@ -47,11 +47,7 @@ def test_step_mode_calm_water_equals_stage(model, trimmed):
 def test_final_diag_and_records_equal_evaluate(model, trimmed, mode):
     n = 20  # threaded split
     rng = np.random.default_rng(3)
-    amp = rng.uniform(0.05, 0.4, (n, 3))
-    omega = rng.uniform(0.8, 2.0, (n, 3))
-    k = omega**2 / 9.80665
-    head = rng.uniform(-0.5, 0.5, (n, 3)) + np.pi
-    sea = components_view(amp, omega, k * np.cos(head), k * np.sin(head), rng.uniform(0, 2 * np.pi, (n, 3)))
+    sea = random_head_seas(n, rng)
     x = np.repeat(trimmed.state.x, n, axis=0)
     x[:, 2] += rng.uniform(-0.2, 0.2, n)
     st = CoreState(x, np.repeat(trimmed.state.aux, n, axis=0))
