@@ -32,6 +32,8 @@ from typing import Any
 
 import numpy as np
 
+from hydrofoil_env.validation import check_int
+
 __all__ = ["ALGOS", "ENV_ID", "RLlibPolicy", "build_parser", "load_rllib_policy", "main", "make_env", "train_rllib"]
 
 ENV_ID = "hydrofoil_env/Seakeeping-v0"
@@ -66,10 +68,6 @@ def _register() -> None:
     register_env(ENV_ID, make_env)
 
 
-def _check_int(name: str, v: Any, lo: int, hi: int) -> int:
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not lo <= v <= hi:
-        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {v!r}")
-    return int(v)
 
 
 def _check_float(name: str, v: Any, lo: float, hi: float) -> float:
@@ -167,21 +165,21 @@ def train_rllib(*, out: str | os.PathLike, algo: str = "ppo", iterations: int = 
     """
     if algo not in ALGOS:
         raise ValueError(f"algo must be one of {', '.join(ALGOS)}, got {algo!r}")
-    iterations = _check_int("iterations", iterations, 1, 10**6)
-    num_env_runners = _check_int("num_env_runners", num_env_runners, 0, 1024)
-    num_envs_per_env_runner = _check_int("num_envs_per_env_runner", num_envs_per_env_runner, 1, 1024)
-    train_batch_size = _check_int("train_batch_size", train_batch_size, 8, 10**8)
-    minibatch_size = _check_int("minibatch_size", minibatch_size, 1, train_batch_size)
-    num_epochs = _check_int("num_epochs", num_epochs, 1, 1000)
+    iterations = check_int("iterations", iterations, 1, 10**6)
+    num_env_runners = check_int("num_env_runners", num_env_runners, 0, 1024)
+    num_envs_per_env_runner = check_int("num_envs_per_env_runner", num_envs_per_env_runner, 1, 1024)
+    train_batch_size = check_int("train_batch_size", train_batch_size, 8, 10**8)
+    minibatch_size = check_int("minibatch_size", minibatch_size, 1, train_batch_size)
+    num_epochs = check_int("num_epochs", num_epochs, 1, 1000)
     lr = _check_float("lr", lr, 1e-8, 1.0)
     gamma = _check_float("gamma", gamma, 0.0, 1.0)
-    seed = _check_int("seed", seed, 0, 2**31 - 1)
-    checkpoint_every = _check_int("checkpoint_every", checkpoint_every, 1, 10**6)
-    hidden = tuple(_check_int("hidden", h, 1, 4096) for h in hidden)
+    seed = check_int("seed", seed, 0, 2**31 - 1)
+    checkpoint_every = check_int("checkpoint_every", checkpoint_every, 1, 10**6)
+    hidden = tuple(check_int("hidden", h, 1, 4096) for h in hidden)
     if not hidden:
         raise ValueError("hidden must name at least one layer width")
     if num_cpus is not None:
-        num_cpus = _check_int("num_cpus", num_cpus, 1, 4096)
+        num_cpus = check_int("num_cpus", num_cpus, 1, 4096)
     env_config = dict(env_config or {})
     make_env(env_config).close()  # bad env arguments fail here, with the env's own ValueError
     ray = _ray()
@@ -343,7 +341,7 @@ def main(argv: list[str] | None = None) -> int:
     a = p.parse_args(argv)
     try:
         if a.max_episode_steps is not None:
-            _check_int("--max-episode-steps", a.max_episode_steps, 1, 10**7)
+            check_int("--max-episode-steps", a.max_episode_steps, 1, 10**7)
         res = train_rllib(out=a.out, algo=a.algo, iterations=a.iterations, env_config=env_config_from_args(a),
                           num_env_runners=a.num_env_runners, num_envs_per_env_runner=a.num_envs_per_env_runner,
                           train_batch_size=a.train_batch_size, minibatch_size=a.minibatch_size,

@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 
+import numpy as np
+
 
 def check_finite(name: str, value: float) -> float:
     """Return ``value`` as float, or raise ``ValueError`` naming ``name`` if it is not a finite number."""
@@ -37,6 +39,13 @@ def check_range(
         u = f" {unit}" if unit else ""
         raise ValueError(f"{name} must be in {left}{lo:g}, {hi:g}{right}{u}, got {value!r}")
     return x
+
+
+def check_int(name: str, value: int, lo: int, hi: int) -> int:
+    """Check that ``value`` is an integer (Python or NumPy, not bool) in [lo, hi]; return it as int."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= value <= hi:
+        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {value!r}")
+    return int(value)
 
 
 def check_positive(name: str, value: float, unit: str = "") -> float:

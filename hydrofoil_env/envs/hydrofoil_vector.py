@@ -10,6 +10,7 @@ from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from ..validation import check_int
 from . import spaces
 from .mdp import Batch, make_config
 
@@ -55,11 +56,10 @@ class HydrofoilVectorEnv(VectorEnv):
 
     def __init__(self, num_envs: int = 1, *, max_episode_steps: int | None = 1000, render_mode: str | None = None,
                  **kwargs: Any) -> None:
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or not 1 <= num_envs <= 1_000_000:
-            raise ValueError(f"num_envs must be an integer in [1, 1000000], got {num_envs!r}")
+        num_envs = check_int("num_envs", num_envs, 1, 1_000_000)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
-        self.num_envs = int(num_envs)
+        self.num_envs = num_envs
         self.render_mode = render_mode
         self.config = make_config(max_episode_steps=max_episode_steps, **kwargs)
         self.metadata = {**self.metadata, "render_fps": int(round(self.config.agent_hz))}

@@ -45,7 +45,7 @@ from ..sea.spectra import SPECTRA, WaveSpectrum
 from ..sim.core import PHYSICS_DT, SEA_SAMPLINGS, advance_final, evaluate, sea_bound
 from ..sim.state import CoreState
 from ..sim.trim import TrimResult, trim
-from ..validation import check_choice, check_range
+from ..validation import check_choice, check_int, check_range
 from . import spaces
 from .rewards import REWARD_TERMS, RewardWeights, make_weights, weight_vector
 from .step_kernel import (  # noqa: F401  (the thresholds are part of this module's interface)
@@ -212,9 +212,7 @@ def make_config(*, sea: str = "spectral", spectrum: str = "neumann", sea_state: 
             max_episode_steps, (int, np.integer)) or max_episode_steps < 1):
         raise ValueError(f"max_episode_steps must be a positive integer or None, got {max_episode_steps!r}")
     residual_scale = check_range("residual_scale", residual_scale, 0.0, 2.0)
-    if isinstance(n_components, bool) or not isinstance(n_components, (int, np.integer)) or \
-            not 1 <= n_components <= 5000:
-        raise ValueError(f"n_components must be an integer in [1, 5000], got {n_components!r}")
+    n_components = check_int("n_components", n_components, 1, 5000)
     if not isinstance(acs_tuning, str):
         raise ValueError(f"acs_tuning must be a string, got {acs_tuning!r}")
     check_choice("sea_sampling", sea_sampling, SEA_SAMPLINGS)
@@ -235,7 +233,7 @@ def make_config(*, sea: str = "spectral", spectrum: str = "neumann", sea_state: 
     return EnvConfig(sea=sea, spectrum=spectrum, episode=episode, control=control, agent_hz=agent_hz,
                      physics_dt=physics_dt, n_substeps=n_sub, max_episode_steps=max_episode_steps,
                      sensor_noise=bool(sensor_noise), craft=craft, reward_weights=make_weights(reward_weights),
-                     residual_scale=residual_scale, n_components=int(n_components), acs_tuning=acs_tuning,
+                     residual_scale=residual_scale, n_components=n_components, acs_tuning=acs_tuning,
                      sea_sampling=sea_sampling)
 
 

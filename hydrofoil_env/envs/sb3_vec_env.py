@@ -25,6 +25,7 @@ import numpy as np
 from gymnasium.utils import seeding
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices, VecEnvStepReturn
 
+from ..validation import check_int
 from . import spaces
 from .mdp import Batch, make_config
 from .rewards import REWARD_TERMS
@@ -46,18 +47,17 @@ class HydrofoilSB3VecEnv(VecEnv):
 
     def __init__(self, num_envs: int = 1, *, max_episode_steps: int | None = 1000, render_mode: str | None = None,
                  full_info: bool = False, **kwargs: Any) -> None:
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or not 1 <= num_envs <= 1_000_000:
-            raise ValueError(f"num_envs must be an integer in [1, 1000000], got {num_envs!r}")
+        num_envs = check_int("num_envs", num_envs, 1, 1_000_000)
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
         self.full_info = bool(full_info)
         self.config = make_config(max_episode_steps=max_episode_steps, **kwargs)
-        self._batch = Batch(self.config, int(num_envs))
-        self._rngs = [seeding.np_random(None)[0] for _ in range(int(num_envs))]
+        self._batch = Batch(self.config, num_envs)
+        self._rngs = [seeding.np_random(None)[0] for _ in range(num_envs)]
         self._actions: np.ndarray | None = None
         self.dt = self.config.dt
-        super().__init__(int(num_envs), spaces.observation_space(), spaces.action_space())
+        super().__init__(num_envs, spaces.observation_space(), spaces.action_space())
 
     @property
     def batch(self) -> Batch:

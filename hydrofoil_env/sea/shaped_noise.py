@@ -80,7 +80,7 @@ from numba import njit
 from scipy import linalg, optimize
 
 from ..constants import G
-from ..validation import check_finite, check_range
+from ..validation import check_finite, check_int, check_range
 from .core_view import MODE_TABLE, SeaView
 from .encounter import encounter_frequency, encounter_spectrum
 from .spectra import WaveSpectrum
@@ -104,12 +104,6 @@ def _same_spectrum(a: WaveSpectrum, b: WaveSpectrum) -> bool:
     fields = ("hs", "tp", "gamma", "wind_speed")
     return a.kind == b.kind and bool(np.allclose([getattr(a, f) for f in fields], [getattr(b, f) for f in fields],
                                                  rtol=1e-12, atol=0.0, equal_nan=True))
-
-
-def _check_int(name: str, value: int, lo: int, hi: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= value <= hi:
-        raise ValueError(f"{name} must be an integer in [{lo}, {hi}], got {value!r}")
-    return int(value)
 
 
 # --------------------------------------------------------------------------------------------
@@ -613,7 +607,7 @@ def fit_shaped_noise(
     heading = _wrap(check_finite("heading", heading))
     depth = check_range("depth", depth, 0.0, 50.0, unit="m")
     if n_pole_pairs is not None:
-        return _fit_once(spectrum, speed, heading, depth, _check_int("n_pole_pairs", n_pole_pairs, 2, 8))
+        return _fit_once(spectrum, speed, heading, depth, check_int("n_pole_pairs", n_pole_pairs, 2, 8))
     best, score = None, math.inf
     for p in AUTO_POLE_PAIRS:
         fit = _fit_once(spectrum, speed, heading, depth, p)
@@ -821,10 +815,10 @@ class ShapedNoiseSea:
         self.course = _wrap(check_finite("course", course))
         self.dt = check_range("dt", dt, 0.0, 1.0, lo_open=True, unit="s")
         self.depth = check_range("depth", depth, 0.0, 50.0, unit="m")
-        self.n = _check_int("n", n, 1, 100_000)
+        self.n = check_int("n", n, 1, 100_000)
         self.extent = check_range("extent", extent, 0.0, 1000.0, unit="m")
         if n_pole_pairs is not None:
-            n_pole_pairs = _check_int("n_pole_pairs", n_pole_pairs, 2, 8)
+            n_pole_pairs = check_int("n_pole_pairs", n_pole_pairs, 2, 8)
         calm = spectrum.hs == 0.0
 
         # Eq 16 geometry.
