@@ -135,9 +135,12 @@ def _cell_key(cell: dict[str, Any]) -> str:
     return h.hexdigest()[:24]
 
 
-def run_cells(cells: list[dict[str, Any]], *, map_fn: Callable = map, progress: bool = True,
+def run_cells(cells: list[dict[str, Any]], *, map_fn: Callable = map,
               cache_dir: str | None = None) -> list[dict[str, Any]]:
-    """Results of every cell, in the cells' order (``map_fn``: ``map`` or a pool's ordered map).
+    """Results of every cell, in the cells' order.
+
+    ``map_fn``: ``map``, or an ordered map such as the one of :func:`baselines.sweep.sweep_map`
+    (which also draws the progress bar).
 
     ``cache_dir``: reuse / store each cell's result there (keyed by the cell and the model file's hash).
     """
@@ -152,22 +155,10 @@ def run_cells(cells: list[dict[str, Any]], *, map_fn: Callable = map, progress: 
                 results[i] = json.load(f)
         else:
             todo.append(i)
-    bar = None
-    if progress and todo:
-        try:
-            from tqdm import tqdm
-
-            bar = tqdm(total=len(todo), desc="hydrofoil-benchmark", unit="run", file=sys.stderr)
-        except ImportError:  # pragma: no cover
-            bar = None
     for i, r in zip(todo, map_fn(run_cell, [cells[i] for i in todo]), strict=True):
         results[i] = r
         if cache_dir and not isinstance(r, CellFailure):
             write_json_atomic(os.path.join(cache_dir, _cell_key(cells[i]) + ".json"), r)
-        if bar is not None:
-            bar.update(1)
-    if bar is not None:
-        bar.close()
     return results  # type: ignore[return-value]
 
 
@@ -309,7 +300,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         parser.error(str(exc))
     t0 = time.time()
-    results = run_cells(cells, map_fn=map_fn, progress=False, cache_dir=args.cache_dir)
+    results = run_cells(cells, map_fn=map_fn, cache_dir=args.cache_dir)
     wall = time.time() - t0
     report = format_failures(results)
     if report:

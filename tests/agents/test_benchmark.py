@@ -84,14 +84,14 @@ def test_cells_are_picklable_and_cached(model_path, tmp_path, monkeypatch):
                                  warmup_s=5, controllers=["acs", "model"])
     assert pickle.loads(pickle.dumps(benchmark.run_cell)) is benchmark.run_cell
     assert json.loads(json.dumps(cells)) == cells
-    first = benchmark.run_cells(cells, map_fn=lambda f, xs: [f(x) for x in xs], progress=False, cache_dir=str(tmp_path))
+    first = benchmark.run_cells(cells, map_fn=lambda f, xs: [f(x) for x in xs], cache_dir=str(tmp_path))
     assert [r["controller"] for r in first] == ["acs", "model"]
 
     def boom(cell):
         raise AssertionError("cache miss")
 
     monkeypatch.setattr(benchmark, "run_cell", boom)
-    assert benchmark.run_cells(cells, progress=False, cache_dir=str(tmp_path)) == first
+    assert benchmark.run_cells(cells, cache_dir=str(tmp_path)) == first
 
 
 @pytest.mark.parametrize(("argv", "needle"), [
