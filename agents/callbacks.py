@@ -52,6 +52,25 @@ class AtomicCheckpoint(BaseCallback):
         return True
 
 
+class StopRequest(BaseCallback):
+    """Ends ``learn`` at the next env step once :meth:`request` was called (e.g. from a signal handler).
+
+    A handler that only sets a flag is safe wherever the signal lands; raising from it is not (inside
+    a numba dispatcher the exception surfaces as a ``SystemError``).
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.requested = False
+
+    def request(self, *_: Any) -> None:
+        """Ask training to stop (signature of a signal handler)."""
+        self.requested = True
+
+    def _on_step(self) -> bool:
+        return not self.requested
+
+
 def run_eval_episodes(model, venv, first_seed: int) -> dict[str, float]:
     """One deterministic episode per sub-env of ``venv`` (adapter with ``full_info=True``), seeded ``first_seed + i``.
 

@@ -230,7 +230,15 @@ def _train_sb3(config: dict[str, Any], run_dir: str, *, resume: bool, progress_b
     from stable_baselines3.common.vec_env import VecMonitor
 
     from .atomic import save_model_atomic, write_json_atomic
-    from .callbacks import CHECKPOINT, REPLAY_BUFFER, AtomicCheckpoint, HeldOutEval, load_history, write_checkpoint
+    from .callbacks import (
+        CHECKPOINT,
+        REPLAY_BUFFER,
+        AtomicCheckpoint,
+        HeldOutEval,
+        StopRequest,
+        load_history,
+        write_checkpoint,
+    )
     from .curve import plot_training_curve
 
     torch.set_num_threads(config["threads"])
@@ -270,7 +278,9 @@ def _train_sb3(config: dict[str, Any], run_dir: str, *, resume: bool, progress_b
     t0, start_steps = time.time(), int(model.num_timesteps)
     started = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
     interrupted = False
-    previous = _stop_on_sigterm()
+    stop = StopRequest()
+    callbacks.append(stop)
+    previous = _stop_on_sigterm(stop)
     try:
         if remaining > 0:
             model.learn(total_timesteps=remaining, callback=callbacks, progress_bar=progress_bar,
@@ -280,6 +290,7 @@ def _train_sb3(config: dict[str, Any], run_dir: str, *, resume: bool, progress_b
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
+    interrupted = interrupted or stop.requested
     write_checkpoint(model, run_dir, replay_buffer=off_policy)
     if not interrupted:
         save_model_atomic(model, os.path.join(run_dir, "final_model.zip"))
@@ -303,15 +314,15 @@ def _train_sb3(config: dict[str, Any], run_dir: str, *, resume: bool, progress_b
     return state
 
 
-def _stop_on_sigterm():
-    """SIGTERM stops training like Ctrl-C (checkpoint written, ``--resume`` continues); returns the old handler."""
+def _stop_on_sigterm(stop) -> Any:
+    """SIGTERM stops training like Ctrl-C (checkpoint written, ``--resume`` continues); returns the old handler.
+
+    The handler only flags ``stop`` (a :class:`~agents.callbacks.StopRequest`), which ends ``learn``
+    at the next env step.
+    """
     if threading.current_thread() is not threading.main_thread():
         return None
-
-    def handler(signum, frame):
-        raise KeyboardInterrupt("SIGTERM")
-
-    return signal.signal(signal.SIGTERM, handler)
+    return signal.signal(signal.SIGTERM, stop.request)
 
 
 def _write_acs_reference(eval_env, config: dict[str, Any], run_dir: str) -> None:
