@@ -20,7 +20,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from hydrofoil_env.control.acs import AcsParams, acs_command, acs_params, acs_reset
+from hydrofoil_env.control.acs import AcsParams, acs_command, acs_params, acs_reset, trough_equivalent
 from hydrofoil_env.craft.model import CraftModel, build_model
 from hydrofoil_env.craft.params import CraftParams, ref70
 from hydrofoil_env.sim.trim import TrimResult, trim
@@ -122,6 +122,15 @@ class AcsPolicy(_Base):
         self.dt = check_range("dt", dt, 0.0, 1.0, lo_open=True, unit="s")
         self.yaw_rate = yaw_rate
         self.speed_setpoint = self.trim.speed
+
+    def linearised(self, sigma_h: float) -> AcsPolicy:
+        """This ACS with its trough ramp statistically linearised for a height-excess RMS ``sigma_h`` [m].
+
+        The hook of :func:`hydrofoil_env.analysis.superposition.statistical_discrete_method`
+        (see :func:`~hydrofoil_env.control.acs.trough_equivalent`).
+        """
+        return AcsPolicy(self.model, dt=self.dt, yaw_rate=self.yaw_rate, output=self.output,
+                         params=trough_equivalent(self.params, sigma_h), trim_result=self.trim)
 
     def setpoint(self, t: float) -> np.ndarray:
         """(3,) setpoint at time t: bow height [m], yaw-rate command [rad/s], speed [m/s]."""

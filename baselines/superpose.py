@@ -14,7 +14,12 @@ task per case on ``--workers N`` processes or on Ray (``--backend ray``, ``--ray
 Steps. (1) The random-sea run goes through :func:`baselines.evaluate.evaluate`, so it is the same
 flight as ``hydrofoil-eval`` (shaped-noise sea by default, ACS at 20 Hz, 10 s warm-up). (2) The
 discrete method flies all the regular-wave runs in one batched ``simulate`` call with the same
-controller (:func:`hydrofoil_env.analysis.superposition.discrete_method`). (3) The cross-spectral
+controller (:func:`hydrofoil_env.analysis.superposition.discrete_method`); for the ACS, by default
+(``--linearisation auto``), with its trough-contouring ramp statistically linearised for the
+random-sea height RMS predicted from the regular-wave runs themselves
+(:func:`~hydrofoil_env.analysis.superposition.statistical_discrete_method`;
+``--linearisation small-signal`` is the paper's method as is, and its headline errors are in the
+JSON's ``meta.linearisation`` either way). (3) The cross-spectral
 H1 and coherence come from the random run. (4) Each discrete point and the cross-spectral curve
 are compared with the simulated response spectrum, in dB (see
 :mod:`hydrofoil_env.analysis.superposition` for the analysis bandwidth and the flags).
@@ -60,6 +65,9 @@ FIGURES = {"az_aft": "fig8_aft_accel", "az_fwd": "fig9_fwd_accel", "pitch": "fig
            "az_steering": "superpose_steering_accel", "heave": "superpose_heave", "roll": "superpose_roll"}
 """PNG file stem per response (the paper's Figs 8-10 first)."""
 
+LINEARISATIONS = ("auto", "statistical", "small-signal")
+"""Discrete-method variants (see :func:`superpose`)."""
+
 _DISPLAY = {"m/s^2": (1.0 / FOOT, "ft/s^2"), "rad": (1.0 / DEG, "deg"), "m": (1.0 / FOOT, "ft")}
 """SI -> display factor and unit label, per SI unit (edge conversion only)."""
 
@@ -82,7 +90,8 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
               segment_s: float = 60.0, band_octaves: float = 1.0 / 6.0, coherence_threshold: float = 0.9,
               energy_floor_db: float = 30.0,
               wave_psd: str = "target", settle_s: float | None = None, refine_peaks: int = 0,
-              acs_gains: dict[str, float] | None = None, progress: bool = False) -> dict[str, Any]:
+              acs_gains: dict[str, float] | None = None, linearisation: str = "auto",
+              progress: bool = False) -> dict[str, Any]:
     """Run the whole comparison (all arguments SI) and return the JSON-able result plus the arrays.
 
     Args:
@@ -118,6 +127,12 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
             The random run then goes through the same thin runner as the regular-wave runs
             (:func:`~hydrofoil_env.analysis.superposition.fly`) with the sea seeded as
             ``evaluate`` seeds it, because ``evaluate`` takes named tunings only.
+        linearisation: ``"statistical"``: the discrete method with the controller's amplitude-
+            dependent element statistically linearised for the predicted random-sea RMS
+            (:func:`~hydrofoil_env.analysis.superposition.statistical_discrete_method`; the ACS's
+            trough contouring); ``"small-signal"``: the paper's method as is; ``"auto"`` (default):
+            statistical when the controller offers it (the ACS), else small-signal. With the
+            statistical method the JSON also carries the small-signal headline errors.
         progress: Show a progress bar on stderr.
 
     Returns:
@@ -125,6 +140,7 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
         ``points`` (the analysis objects, for plots).
     """
     check_choice("wave_psd", wave_psd, ("target", "measured"))
+    check_choice("linearisation", linearisation, LINEARISATIONS)
     check_choice("acs_tuning", acs_tuning, TUNINGS)
     check_range("heading", heading, -0.5 * math.pi, 0.5 * math.pi, unit="rad")
     check_range("duration", duration, 4.0 * segment_s, 1e5, unit="s")
@@ -164,13 +180,37 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
         added = np.array([x for x in added if np.min(np.abs(np.log(f / x))) > 0.03])
         f = np.sort(np.concatenate([f, added]))
     amp = sp.sine_amplitudes(f, speed, heading, max_amplitude=max_amplitude, max_steepness=max_steepness)
-    disc = sp.discrete_method(model, tr, ctrl, f, speed=speed, heading=heading, amplitude=amp, dt=dt,
-                              control_dt=control_dt, linearity_ratio=linearity_ratio, settle_s=settle_s)
+    can_linearise = callable(getattr(ctrl, "linearised", None))
+    if linearisation == "statistical" and not can_linearise:
+        raise ValueError(f"linearisation='statistical' needs a controller with a statistically linearised form "
+                         f"(the ACS), got controller={controller!r}; use 'small-signal' or 'auto'")
+    method = "statistical" if linearisation == "statistical" or (linearisation == "auto" and can_linearise) \
+        else "small-signal"
+    dkw = dict(amplitude=amp, dt=dt, control_dt=control_dt, linearity_ratio=linearity_ratio, settle_s=settle_s)
+    lin = None
+    if method == "statistical":
+        disc, lin = sp.statistical_discrete_method(model, tr, ctrl, f, spec, speed=speed, heading=heading, **dkw)
+    else:
+        disc = sp.discrete_method(model, tr, ctrl, f, speed=speed, heading=heading, **dkw)
     if bar is not None:
         bar.update(1)
     points = sp.compare(disc, cont, s_e, band_octaves=band_octaves, coherence_threshold=coherence_threshold,
                         energy_floor_db=energy_floor_db)
     summary = sp.summarise(points, coherence_threshold=coherence_threshold)
+    lin_doc: dict[str, Any] = {"method": method}
+    if lin is not None:
+        small = sp.summarise(sp.compare(lin.small_signal, cont, s_e, band_octaves=band_octaves,
+                                        coherence_threshold=coherence_threshold, energy_floor_db=energy_floor_db),
+                             coherence_threshold=coherence_threshold)
+        lp = lin.controller.params
+        lin_doc.update({
+            "sigma_h_predicted_m": lin.sigma_h, "sigma_h_history_m": list(lin.history), "converged": lin.converged,
+            "sigma_h_random_run_m": float(np.std(rec.responses["heave"][0] - rec.elevation[0])),
+            "k_trough_lin_per_s2": lp.k_trough_lin, "trough_lin_ref_m": lp.trough_lin_ref,
+            "small_signal_max_abs_error_db_below_1hz": {k: v["max_abs_error_db_below_1hz"] for k, v in small.items()},
+            "small_signal_max_abs_h1_vs_discrete_db_coherent": {
+                k: v["max_abs_h1_vs_discrete_db_coherent"] for k, v in small.items()},
+        })
     if bar is not None:
         bar.update(1)
         bar.close()
@@ -183,7 +223,7 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
             "speed_kn": speed / KNOT, "seed": seed, "duration_s": duration, "warmup_s": warmup, "dt_s": dt,
             "control_dt_s": control_dt, "segment_s": segment_s, "band_octaves": band_octaves,
             "coherence_threshold": coherence_threshold, "energy_floor_db": energy_floor_db, "wave_psd": wave_psd,
-            "linearity_ratio": linearity_ratio,
+            "linearity_ratio": linearity_ratio, "linearisation": lin_doc,
             "discrete_f_hz": f.tolist(), "refined_f_hz": added.tolist(), "discrete_amplitude_m": amp.tolist(),
             "discrete_wave_length_m": lam,
             "wall_time_s": time.perf_counter() - started,
@@ -271,6 +311,14 @@ def table(doc: dict[str, Any]) -> str:
     lines.append("random-sea broach onsets per foil (fwd port, fwd stbd, aft): "
                  f"{b['random_sea_broach_events_per_foil']}; regular runs broached at "
                  f"{b['regular_broached_f_hz'] or 'none'} Hz")
+    lin = doc["meta"].get("linearisation") or {}
+    if lin.get("method") == "statistical":
+        small = lin["small_signal_max_abs_error_db_below_1hz"]
+        lines.append(f"statistical linearisation: sigma_h predicted {lin['sigma_h_predicted_m']:.3f} m "
+                     f"(random run {lin['sigma_h_random_run_m']:.3f} m), trough term -> k_trough_lin "
+                     f"{lin['k_trough_lin_per_s2']:.3f} 1/s^2 about {lin['trough_lin_ref_m']:+.3f} m; "
+                     "small-signal (paper) max|err|<1Hz: "
+                     + ", ".join(f"{k} {fmt(v, 0).strip()}" for k, v in small.items() if v is not None))
     rs = doc.get("random_sea", {})
     if rs.get("terminated"):
         lines.append(f"WARNING: the random-sea flight was lost (terminated; {rs.get('hull_contacts')} hull contacts): "
@@ -382,6 +430,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="replace an ACS gain (repeatable), e.g. k_trough=0 for no trough contouring")
     p.add_argument("--refine-peaks", type=int, default=0,
                    help="add discrete points at this many cross-spectral peaks per response below 1 Hz")
+    p.add_argument("--linearisation", default="auto", choices=list(LINEARISATIONS),
+                   help="discrete method: statistical = the ACS trough term linearised for the predicted random-sea "
+                   "RMS; small-signal = the paper's; auto = statistical when the controller has a linearised form")
     p.add_argument("--no-linearity-check", action="store_true", help="skip the half-amplitude batch")
     p.add_argument("--segment-s", type=float, default=60.0, help="Welch segment [s]")
     p.add_argument("--band-octaves", type=float, default=1.0 / 6.0, help="analysis bandwidth per point [octaves]")
@@ -455,7 +506,8 @@ def main(argv: list[str] | None = None) -> int:
                   max_amplitude=0.5 * a.wave_height_ft * FOOT, max_steepness=a.max_steepness,
                   linearity_ratio=None if a.no_linearity_check else 0.5, segment_s=a.segment_s,
                   band_octaves=a.band_octaves, coherence_threshold=a.coherence_threshold, wave_psd=a.wave_psd,
-                  settle_s=a.settle_s, refine_peaks=a.refine_peaks, acs_gains=gains or None, full=bool(a.plots))
+                  settle_s=a.settle_s, refine_peaks=a.refine_peaks, acs_gains=gains or None,
+                  linearisation=a.linearisation, full=bool(a.plots))
              for ss, hd, kn, seed in itertools.product(states, a.heading_deg, a.speed_kn, a.seed)]
     single = len(cells) == 1
     if single:

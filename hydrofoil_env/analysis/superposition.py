@@ -20,6 +20,16 @@ at the known f) over whole periods gives the complex amplitude of zeta and of ev
 second batch at a smaller amplitude (``linearity_ratio``) in the same call gives the linearity
 check: |H| should not depend on the amplitude.
 
+**Statistically linearised discrete method (beyond the paper).** Small regular waves measure the
+loop as it flies in small waves. The ACS's trough contouring acts only on height excesses beyond
+0.8 m, so in upper sea state 4 it is active ~12 % of the time, and the random-sea loop contours the
+long waves harder than the small-signal one: the paper's method then predicts the lowest encounter
+frequencies 3-4 dB low. :func:`statistical_discrete_method` replaces that ramp by its random-input
+describing function (Booton's equivalent gain for a Gaussian height excess,
+:func:`~hydrofoil_env.control.acs.trough_equivalent`). The height RMS comes from the regular-wave
+transfer functions and the wave spectrum (:func:`height_excess_rms`), iterated to a fixed point.
+No random-sea run enters the prediction.
+
 **Continuous method (beyond the paper).** :func:`continuous_method` uses the H1 estimator
 H1 = P_zy / P_zz with the ordinary coherence gamma^2 = |P_zy|^2 / (P_zz P_yy) (Welch, Hann, scipy
 via :mod:`.spectral`) from one random-sea run. No peak falls between points. gamma^2 < 1 measures
@@ -85,6 +95,8 @@ __all__ = [
     "ContinuousResult",
     "Controller",
     "DiscreteResult",
+    "Linearisable",
+    "Linearisation",
     "ResponseRecord",
     "compare",
     "continuous_method",
@@ -95,11 +107,13 @@ __all__ = [
     "excited",
     "fly",
     "h1_estimate",
+    "height_excess_rms",
     "peak_frequencies",
     "record_from_trajectory",
     "regular_wave_view",
     "sine_amplitudes",
     "sine_fit",
+    "statistical_discrete_method",
     "summarise",
 ]
 
@@ -448,6 +462,106 @@ def discrete_method(model: CraftModel, tr: TrimResult, controller: Controller | 
                           distortion={m: v[:F] for m, v in res.distortion.items()},
                           broached=res.broached[:F] | (res.broached[F:] if linearity_ratio is not None else False),
                           linearity_db=lin, amplitude_small=small)
+
+
+class Linearisable(Protocol):
+    """A controller with an amplitude-dependent element and its statistically linearised twin."""
+
+    def linearised(self, sigma_h: float) -> Controller:
+        """The controller with its nonlinear element replaced by its Gaussian equivalent gain.
+
+        ``sigma_h``: RMS height excess [m] (e.g. ``AcsPolicy.linearised``).
+        """
+
+
+@dataclass(frozen=True, slots=True, kw_only=True)
+class Linearisation:
+    """Result of the statistical linearisation loop of :func:`statistical_discrete_method`.
+
+    Attributes:
+        sigma_h: Predicted RMS height excess the final transfer functions were flown with [m].
+        history: sigma_h after each pass, starting with the small-signal prediction [m].
+        converged: The last change was below the tolerance.
+        controller: The linearised controller of the final pass.
+        small_signal: The first pass (the paper's small-signal method), for comparison.
+    """
+
+    sigma_h: float
+    history: tuple[float, ...]
+    converged: bool
+    controller: Any = None
+    small_signal: DiscreteResult | None = None
+
+
+def height_excess_rms(disc: DiscreteResult, spectrum: WaveSpectrum, *, speed: float, heading: float,
+                      n_grid: int = 400) -> float:
+    """Predicted RMS of the CG height above the surface under the bow sensor [m].
+
+    That height is h = heave - zeta (the ACS's h_meas), so H_h = H_heave - 1 and
+    sigma_h^2 = int |H_heave(f) - 1|^2 S_e(f) df over the encounter elevation spectrum S_e [m^2/Hz].
+    |H_h|^2 is interpolated linearly in log f between the discrete points and held beyond the end
+    points; S_e is the sea's target spectrum (eqs 13-14) from 0.02 to 5 Hz.
+    """
+    f = np.asarray(disc.f_hz, dtype=float)
+    order = np.argsort(f)
+    g2 = np.abs(np.asarray(disc.H["heave"])[order] - 1.0) ** 2
+    grid = np.geomspace(0.02, 5.0, int(n_grid))
+    s_e = encounter_psd_hz(spectrum, grid, speed, heading)
+    h2 = np.interp(np.log(grid), np.log(f[order]), g2)
+    y = h2 * s_e
+    return float(math.sqrt(max(float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(grid))), 0.0)))
+
+
+def statistical_discrete_method(model: CraftModel, tr: TrimResult, controller: Linearisable, f_hz: np.ndarray,
+                                spectrum: WaveSpectrum, *, speed: float, heading: float, tol: float = 0.01,
+                                max_passes: int = 8, **discrete_kw: Any) -> tuple[DiscreteResult, Linearisation]:
+    """The discrete method with the controller's nonlinear element statistically linearised.
+
+    The paper's small-amplitude runs measure the loop as it behaves in small waves; a controller
+    whose gain depends on the wave amplitude (the ACS's trough contouring acts only on height
+    excesses beyond its margin) behaves differently in the random sea. Statistical linearisation
+    (Booton 1954) replaces that element by the gain a Gaussian input of the random sea's RMS
+    would see, and finds that RMS self-consistently from the regular-wave runs and the wave
+    spectrum alone (the random-sea run is not used):
+
+    1. fly the small-signal discrete method; predict sigma_h (:func:`height_excess_rms`);
+    2. fly it again with ``controller.linearised(sigma_h)`` and predict sigma_h anew;
+    3. repeat until sigma_h changes by less than ``tol`` (relative) or ``max_passes`` passes.
+
+    Args:
+        model, tr, f_hz, speed, heading: As :func:`discrete_method`.
+        controller: A controller with a ``linearised(sigma_h)`` method (:class:`Linearisable`).
+        spectrum: The wave spectrum of the sea the prediction is for.
+        tol: Relative convergence tolerance on sigma_h (0, 0.5].
+        max_passes: Largest number of linearised passes (>= 1).
+        **discrete_kw: Passed to :func:`discrete_method` (amplitude, dt, linearity_ratio, ...).
+
+    Returns:
+        (the final pass's :class:`DiscreteResult`, the :class:`Linearisation`).
+    """
+    if not callable(getattr(controller, "linearised", None)):
+        raise ValueError(f"controller must have a linearised(sigma_h) method for the statistical method, "
+                         f"got {type(controller).__name__}")
+    check_range("tol", tol, 0.0, 0.5, lo_open=True)
+    if isinstance(max_passes, bool) or not isinstance(max_passes, (int, np.integer)) or max_passes < 1:
+        raise ValueError(f"max_passes must be an integer >= 1, got {max_passes!r}")
+    disc = first = discrete_method(model, tr, controller, f_hz, speed=speed, heading=heading, **discrete_kw)
+    sigma = height_excess_rms(disc, spectrum, speed=speed, heading=heading)
+    history = [sigma]
+    converged = False
+    lin = controller
+    for _ in range(int(max_passes)):
+        lin = controller.linearised(sigma)
+        disc = discrete_method(model, tr, lin, f_hz, speed=speed, heading=heading, **discrete_kw)
+        new = height_excess_rms(disc, spectrum, speed=speed, heading=heading)
+        history.append(new)
+        change = abs(new - sigma) / max(sigma, 1e-12)
+        sigma = new
+        if change < tol:
+            converged = True
+            break
+    return disc, Linearisation(sigma_h=history[-2], history=tuple(history), converged=converged, controller=lin,
+                               small_signal=first)
 
 
 # ----------------------------------------------------------------------------------------------

@@ -59,6 +59,8 @@ __all__ = [
     "acs_params",
     "acs_reset",
     "bank_command",
+    "trough_equivalent",
+    "with_gains",
 ]
 
 # sensor columns (hydrofoil_env.craft.layout.SENSOR_NAMES order; repeated here so control/ does
@@ -107,6 +109,10 @@ class AcsParams:
             ``-k_trough (h_meas - h_set - trough_margin)`` so the foils follow the trough instead of
             broaching (the broach-prevention logic of production ACSs, physics.md 1.2).
         trough_margin: Height excess that triggers trough contouring [m].
+        k_trough_lin: Linear trough gain [1/s^2]: the heave command gets
+            ``-k_trough_lin (h_meas - h_set - trough_lin_ref)`` at every height. 0 in flight; it is
+            the statistically linearised trough term of :func:`trough_equivalent` (superposition).
+        trough_lin_ref: Reference height excess of the linear trough term [m] (may be negative).
         k_theta: Pitch-error gain of the pitch-acceleration command [1/s^2].
         k_q: Pitch-rate gain of the pitch-acceleration command [1/s].
         k_thetai: Pitch-error integral gain [1/s^3].
@@ -150,6 +156,8 @@ class AcsParams:
     k_a: float = 1.0
     k_trough: float = 5.0
     trough_margin: float = 0.8
+    k_trough_lin: float = 0.0
+    trough_lin_ref: float = 0.0
     k_theta: float = 25.0
     k_q: float = 4.0
     k_thetai: float = 2.0
@@ -181,12 +189,13 @@ class AcsParams:
         check_choice("AcsParams.tuning", self.tuning, TUNINGS)
         for f in fields(self):
             if f.name in ("tuning", "alloc", "theta_c", "height_bias", "sensor_x", "sensor_y", "sensor_z",
-                          "accel_fwd_x", "accel_aft_x"):
+                          "accel_fwd_x", "accel_aft_x", "trough_lin_ref"):
                 continue
             lo_open = f.name in ("omega_c", "zeta_c", "flap_limit", "rudder_limit", "bank_limit")
             check_range(f"AcsParams.{f.name}", getattr(self, f.name), 0.0, 1e4, lo_open=lo_open)
         check_range("AcsParams.theta_c", self.theta_c, -0.3, 0.3, unit="rad")
         check_range("AcsParams.height_bias", self.height_bias, -2.0, 2.0, unit="m")
+        check_range("AcsParams.trough_lin_ref", self.trough_lin_ref, -20.0, 20.0, unit="m")
         check_range("AcsParams.bank_limit", self.bank_limit, 0.0, 60 * DEG, lo_open=True, unit="rad")
         for name in ("sensor_x", "sensor_y", "sensor_z", "accel_fwd_x", "accel_aft_x"):
             check_range(f"AcsParams.{name}", getattr(self, name), -100.0, 100.0, unit="m")
@@ -325,6 +334,44 @@ def with_gains(p: AcsParams, **gains: float) -> AcsParams:
     return replace(p, **gains)
 
 
+def trough_equivalent(p: AcsParams, sigma_h: float, mean_h: float = 0.0) -> AcsParams:
+    """``p`` with the trough ramp replaced by its statistically linearised equivalent.
+
+    Random-input describing function (Booton 1954; Gelb & Vander Velde 1968, ch. 2) of the ramp
+    f(e) = k_trough max(e - m, 0) for a Gaussian height excess e = h_meas - h_set with mean mu and
+    standard deviation sigma: the least-squares linear fit f ~ N0 + N1 (e - mu) has
+    N1 = E[f'(e)] = k_trough Q(z) and N0 = E[f] = k_trough (sigma phi(z) - (m - mu) Q(z)),
+    z = (m - mu) / sigma (phi, Q: standard normal density and upper tail). It becomes the linear
+    term ``k_trough_lin (e - trough_lin_ref)`` with k_trough_lin = N1 and
+    trough_lin_ref = mu - N0 / N1; ``k_trough`` is set to 0. An existing linear term is kept and
+    the new one added (the ramp is then linearised on top of it).
+
+    Args:
+        p: ACS parameters.
+        sigma_h: Standard deviation of the height excess [m] (> 0): the RMS of the CG height above
+            the surface under the bow sensor about its mean.
+        mean_h: Mean height excess [m] (0 with the height integrator: it holds the mean on the set-point).
+
+    Returns:
+        The linearised parameters (``p`` itself when ``k_trough`` is 0).
+    """
+    s = check_range("sigma_h", sigma_h, 0.0, 20.0, lo_open=True, unit="m")
+    mu = check_range("mean_h", mean_h, -20.0, 20.0, unit="m")
+    if p.k_trough == 0.0:
+        return p
+    z = (p.trough_margin - mu) / s
+    q = 0.5 * math.erfc(z / math.sqrt(2.0))
+    n1 = p.k_trough * q
+    n0 = p.k_trough * (s * math.exp(-0.5 * z * z) / math.sqrt(2.0 * math.pi) - (p.trough_margin - mu) * q)
+    if n1 <= 0.0:  # the ramp is never reached (q underflows): nothing to linearise
+        return replace(p, k_trough=0.0)
+    k_old = p.k_trough_lin
+    k_new = k_old + n1
+    # k_old (e - r_old) + n1 (e - r1) = k_new (e - r_new)
+    ref = (k_old * p.trough_lin_ref + n1 * (mu - n0 / n1)) / k_new
+    return replace(p, k_trough=0.0, k_trough_lin=k_new, trough_lin_ref=ref)
+
+
 def bank_command(speed: np.ndarray, yaw_rate_command: np.ndarray, limit: float = 60.0 * DEG) -> np.ndarray:
     """Coordinated-turn bank angle phi_c = atan(U r_c / g) [rad], clipped to +-limit.
 
@@ -398,7 +445,8 @@ def _pack(p: AcsParams, dt: float) -> np.ndarray:
                      p.omega_c * p.omega_c, p.theta_c, lp, p.accel_fwd_x - p.accel_aft_x, p.k_h, p.k_hdot, p.k_hi,
                      p.k_a, p.k_trough, p.trough_margin, p.k_theta, p.k_q, p.k_thetai, p.k_qdot, a[0][0], a[0][1],
                      a[1][0], a[1][1], p.bank_limit, p.k_phi, p.k_p, p.k_r, p.k_ri, p.k_u, p.k_ui, p.flap_limit,
-                     p.rudder_limit, p.ih_limit, p.ith_limit, p.ir_limit, p.iu_limit, G, dt])
+                     p.rudder_limit, p.ih_limit, p.ith_limit, p.ir_limit, p.iu_limit, G, dt, p.k_trough_lin,
+                     p.trough_lin_ref])
 
 
 def _sgn(v: float) -> float:
@@ -449,7 +497,7 @@ def _kernel(g, x, y, sp, cmd, new):  # pragma: no cover - compiled below; mirror
         az_f = lp * x[i, 17] + (1.0 - lp) * az if init else az
         qdot_f = lp * x[i, 18] + (1.0 - lp) * qdot_raw if init else qdot_raw
         a_cmd = g[9] * e_h - g[10] * v_hat + g[11] * ih - g[12] * az_f
-        a_cmd -= g[13] * max(h_meas - h_set - g[14], 0.0)
+        a_cmd -= g[13] * max(h_meas - h_set - g[14], 0.0) + g[38] * (h_meas - h_set - g[39])
         al_cmd = g[15] * e_th - g[16] * y[i, 3] + g[17] * ith - g[18] * qdot_f
         d_sym = g[19] * a_cmd + g[20] * al_cmd
         d_aft = g[21] * a_cmd + g[22] * al_cmd
@@ -594,7 +642,8 @@ def acs_command_reference(p: AcsParams, state: np.ndarray, measured: np.ndarray,
     az_f = np.where(init, lp * x[:, K_AZF] + (1.0 - lp) * az, az)
     qdot_f = np.where(init, lp * x[:, K_QDF] + (1.0 - lp) * qdot_raw, qdot_raw)
     a_cmd = p.k_h * e_h - p.k_hdot * v_hat + p.k_hi * ih - p.k_a * az_f
-    a_cmd = a_cmd - p.k_trough * np.maximum(h_meas - h_set - p.trough_margin, 0.0)
+    a_cmd = a_cmd - (p.k_trough * np.maximum(h_meas - h_set - p.trough_margin, 0.0)
+                     + p.k_trough_lin * (h_meas - h_set - p.trough_lin_ref))
     al_cmd = p.k_theta * e_th - p.k_q * q_rate + p.k_thetai * ith
     # vertical accelerometers (+ up) at x_f and x_a: a_f - a_a = (x_f - x_a) q_dot (rigid body)
     al_cmd = al_cmd - p.k_qdot * qdot_f

@@ -279,3 +279,58 @@ def test_cli_bad_arguments(argv, name, capsys):
         main(argv + ["--no-progress"])
     assert exc.value.code == 2
     assert name in capsys.readouterr().err
+
+
+def _disc_with_heave(f, h_heave):
+    return sp.DiscreteResult(f_hz=f, amplitude=np.full(f.size, 0.1), elevation_amp=np.full(f.size, 0.1),
+                             H={"heave": h_heave}, distortion={"heave": np.zeros(f.size)},
+                             broached=np.zeros(f.size, bool))
+
+
+def test_height_excess_rms_limits_platforming_and_contouring():
+    """Platforming (heave 0): sigma_h is the sea's RMS, Hs / 4; contouring (heave = wave): 0."""
+    from hydrofoil_env.sea.spectra import make_spectrum
+
+    spec = make_spectrum("neumann", hs=2.5)
+    f = sp.default_frequencies(0.05, 4.0, 24)
+    plat = sp.height_excess_rms(_disc_with_heave(f, np.zeros(f.size, complex)), spec, speed=40 * KNOT, heading=0.0)
+    assert plat == pytest.approx(2.5 / 4.0, rel=0.02)
+    cont = sp.height_excess_rms(_disc_with_heave(f, np.ones(f.size, complex)), spec, speed=40 * KNOT, heading=0.0)
+    assert cont == pytest.approx(0.0, abs=1e-12)
+    half = sp.height_excess_rms(_disc_with_heave(f, np.full(f.size, 0.5 + 0j)), spec, speed=40 * KNOT, heading=0.0)
+    assert half == pytest.approx(0.5 * plat, rel=1e-9)
+
+
+def test_statistical_loop_reaches_its_fixed_point(monkeypatch):
+    """A stand-in loop whose contouring bandwidth grows with the linear gain: the iteration settles
+    where the gain it flies with is the one its own predicted RMS calls for."""
+    from hydrofoil_env.sea.spectra import make_spectrum
+
+    spec = make_spectrum("neumann", hs=2.5)
+    f = sp.default_frequencies(0.05, 4.0, 24)
+
+    class Ctrl:
+        def __init__(self, gain=0.0, asked=None):
+            self.gain, self.asked = gain, asked
+
+        def linearised(self, sigma_h):
+            return Ctrl(gain=2.0 * math.exp(-0.5 / sigma_h), asked=sigma_h)
+
+    def fake_discrete(model, tr, ctrl, f_hz, **kw):
+        wc = 2 * math.pi * (0.05 + 0.2 * ctrl.gain)  # contouring below wc
+        return _disc_with_heave(f_hz, wc / (wc + 2j * math.pi * f_hz))
+
+    monkeypatch.setattr(sp, "discrete_method", fake_discrete)
+    disc, lin = sp.statistical_discrete_method(None, None, Ctrl(), f, spec, speed=40 * KNOT, heading=0.0, tol=1e-6,
+                                               max_passes=50)
+    assert lin.converged and len(lin.history) > 2
+    assert lin.controller.asked == lin.sigma_h
+    again = sp.height_excess_rms(fake_discrete(None, None, Ctrl().linearised(lin.sigma_h), f), spec,
+                                 speed=40 * KNOT, heading=0.0)
+    assert again == pytest.approx(lin.sigma_h, rel=1e-5)
+    assert lin.history[0] > lin.sigma_h  # the small-signal loop contours least: the largest excess
+    assert lin.small_signal is not None
+    with pytest.raises(ValueError, match="linearised"):
+        sp.statistical_discrete_method(None, None, object(), f, spec, speed=40 * KNOT, heading=0.0)
+    with pytest.raises(ValueError, match="max_passes"):
+        sp.statistical_discrete_method(None, None, Ctrl(), f, spec, speed=40 * KNOT, heading=0.0, max_passes=0)

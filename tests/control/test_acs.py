@@ -165,8 +165,8 @@ def test_compiled_law_equals_numpy_reference():
     from hydrofoil_env.control.acs import acs_command_reference
 
     rng = np.random.default_rng(5)
-    for tuning in ("default", "paper"):
-        p = replace(acs_params(tuning=tuning), accel_lp_hz=1.5, k_qdot=0.5)
+    for tuning, lin in (("default", {}), ("paper", {}), ("default", dict(k_trough_lin=0.7, trough_lin_ref=-0.3))):
+        p = replace(acs_params(tuning=tuning), accel_lp_hz=1.5, k_qdot=0.5, **lin)
         s1 = s2 = acs_reset(p, np.repeat(TRIM[None], 6, 0))
         for _ in range(200):
             y = level(6) + rng.normal(0, 0.5, (6, 11))
@@ -175,3 +175,55 @@ def test_compiled_law_equals_numpy_reference():
             u2, s2 = acs_command_reference(p, s2, y, sp, 0.05)
             np.testing.assert_allclose(u1, u2, rtol=0, atol=1e-13)
             np.testing.assert_allclose(s1, s2, rtol=0, atol=1e-12)
+
+
+def test_trough_equivalent_is_the_gaussian_least_squares_fit_of_the_ramp():
+    """Booton's gain: regressing the ramp on a Gaussian height excess gives N1 (slope) and N0 (mean)."""
+    from scipy import integrate, stats
+
+    from hydrofoil_env.control.acs import trough_equivalent
+
+    p = acs_params()
+    for sigma, mu in ((0.67, 0.0), (0.3, 0.1), (1.5, -0.2)):
+        def moment(g, sigma=sigma, mu=mu):
+            return integrate.quad(lambda e: g(e) * stats.norm.pdf(e, mu, sigma), p.trough_margin, mu + 12 * sigma,
+                                  epsabs=1e-13, epsrel=1e-11)[0]
+
+        def ramp(e):
+            return p.k_trough * (e - p.trough_margin)
+
+        slope = moment(lambda e, mu=mu: (e - mu) * ramp(e)) / sigma**2  # least-squares slope on a Gaussian input
+        mean = moment(ramp)
+        q = trough_equivalent(p, sigma, mu)
+        assert q.k_trough == 0.0
+        assert q.k_trough_lin == pytest.approx(slope, rel=1e-8)
+        # the linear term k_lin (e - ref) is the same line: its value at e = mu is the ramp's mean
+        assert q.k_trough_lin * (mu - q.trough_lin_ref) == pytest.approx(mean, rel=1e-8)
+    # a sampled check of the least-squares property itself
+    rng = np.random.default_rng(3)
+    e = rng.normal(0.0, 0.67, 1_000_000)
+    f = p.k_trough * np.maximum(e - p.trough_margin, 0.0)
+    q = trough_equivalent(p, 0.67)
+    fit = q.k_trough_lin * (e - q.trough_lin_ref)
+    for k_lin in (0.9 * q.k_trough_lin, 1.1 * q.k_trough_lin):
+        other = k_lin * (e - q.trough_lin_ref)
+        assert np.mean((f - fit) ** 2) < np.mean((f - other) ** 2)
+    # small waves never reach the ramp: no gain; a linear term already present is kept and added to
+    assert trough_equivalent(p, 0.01).k_trough_lin == pytest.approx(0.0, abs=1e-12)
+    twice = trough_equivalent(replace_params(p, k_trough_lin=0.5, trough_lin_ref=0.2), 0.67)
+    once = trough_equivalent(p, 0.67)
+    assert twice.k_trough_lin == pytest.approx(0.5 + once.k_trough_lin, rel=1e-12)
+    e = np.array([-1.0, 0.3, 2.0])
+    np.testing.assert_allclose(twice.k_trough_lin * (e - twice.trough_lin_ref),
+                               0.5 * (e - 0.2) + once.k_trough_lin * (e - once.trough_lin_ref), rtol=1e-12)
+    assert trough_equivalent(replace_params(p, k_trough=0.0), 0.67) == replace_params(p, k_trough=0.0)
+    with pytest.raises(ValueError, match="sigma_h"):
+        trough_equivalent(p, 0.0)
+    with pytest.raises(ValueError, match="sigma_h"):
+        trough_equivalent(p, float("nan"))
+
+
+def replace_params(p, **kw):
+    from dataclasses import replace
+
+    return replace(p, **kw)
