@@ -45,9 +45,9 @@ from typing import Any
 import numpy as np
 
 from hydrofoil_env.analysis import superposition as sp
-from hydrofoil_env.constants import DEG, FOOT, KNOT
+from hydrofoil_env.constants import DEG, FOOT, KNOT, G
 from hydrofoil_env.control.acs import TUNINGS, AcsParams, acs_params, with_gains
-from hydrofoil_env.craft.model import build_model
+from hydrofoil_env.craft.model import P_MASS, build_model
 from hydrofoil_env.craft.params import ref70
 from hydrofoil_env.sea.factory import make_sea, make_spectrum_from_selectors
 from hydrofoil_env.sea.sea_states import sea_state_names
@@ -56,7 +56,7 @@ from hydrofoil_env.validation import check_choice, check_range
 
 from .acs_policy import AcsPolicy
 from .cli_eval import cell_label
-from .evaluate import evaluate, load_controller
+from .evaluate import evaluate, load_controller, metrics_from_trajectory
 from .sweep import CellFailure, add_sweep_args, format_failures, run_cells_from_args
 
 __all__ = ["FIGURES", "build_parser", "main", "plot_superposition", "superpose", "superpose_cell", "table"]
@@ -161,7 +161,7 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
         sea_rng, noise_rng = (np.random.default_rng(s) for s in np.random.SeedSequence(int(seed)).spawn(2))
         sea_obj = make_sea(sea, rng=sea_rng, speed=speed, heading=heading, spectrum=spec, dt=dt)
         trj = sp.fly(model, tr, sea_obj, ctrl, duration, dt=dt, control_dt=control_dt, rng=noise_rng)
-        m = _flight_metrics(trj, warmup)
+        m = _flight_metrics(trj, warmup, ctrl, model)
     else:
         run = evaluate(controller, sea=sea, spectrum=spectrum, sea_state=sea_state, hs=hs, heading=heading,
                        speed=speed, duration=duration, dt=dt, control_dt=control_dt, seed=seed, acs_tuning=acs_tuning,
@@ -197,6 +197,23 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
     points = sp.compare(disc, cont, s_e, band_octaves=band_octaves, coherence_threshold=coherence_threshold,
                         energy_floor_db=energy_floor_db)
     summary = sp.summarise(points, coherence_threshold=coherence_threshold)
+    eq16_doc = None
+    if sea == "shaped_noise":
+        # the cross-spectral H1 check against regular waves of the shaped-noise model itself (eq 16 kinematics)
+        model16 = make_sea("shaped_noise", rng=np.random.default_rng(0), speed=speed, heading=heading,
+                           spectrum=spec, dt=dt)
+        ctrl16 = ctrl if lin is None else lin.controller
+        disc16 = sp.discrete_method(model, tr, ctrl16, f, speed=speed, heading=heading, amplitude=amp, dt=dt,
+                                    control_dt=control_dt, linearity_ratio=None, settle_s=settle_s,
+                                    wave_view=model16.regular_view)
+        s16 = sp.summarise(sp.compare(disc16, cont, s_e, band_octaves=band_octaves,
+                                      coherence_threshold=coherence_threshold, energy_floor_db=energy_floor_db),
+                           coherence_threshold=coherence_threshold)
+        eq16_doc = {k: {"max_abs_h1_vs_discrete_db_coherent": v["max_abs_h1_vs_discrete_db_coherent"],
+                        "max_abs_error_db_below_1hz": v["max_abs_error_db_below_1hz"],
+                        "h1_vs_discrete_db": [p["h1_vs_discrete_db"] for p in v["points"]],
+                        "h1_vs_discrete_phase_deg": [p["h1_vs_discrete_phase_deg"] for p in v["points"]]}
+                    for k, v in s16.items()}
     lin_doc: dict[str, Any] = {"method": method}
     if lin is not None:
         small = sp.summarise(sp.compare(lin.small_signal, cont, s_e, band_octaves=band_octaves,
@@ -242,23 +259,16 @@ def superpose(controller: str = "acs", *, acs_tuning: str = "default", sea: str 
             "random_sea_hull_contacts": int(cont.hull_events),
         },
         "responses": summary,
+        "eq16_kinematics": eq16_doc,
     }
     return {"json": _jsonable(doc), "discrete": disc, "continuous": cont, "s_e": s_e, "points": points}
 
 
-def _flight_metrics(trj, warmup: float) -> dict[str, Any]:
-    """The few flight numbers the report needs, for runs that do not go through ``evaluate``.
-
-    ``terminated``: hull contact, a non-finite state, or |roll| > 30 deg / |pitch| > 15 deg (the
-    evaluator's main criteria).
-    """
-    k0 = int(round(warmup / trj.dt))
-    s = trj.sensors[0, k0:]
-    hull = int(trj.hull_contact_events[0])
-    lost = (hull > 0 or not bool(np.isfinite(trj.x).all()) or float(np.abs(trj.eta[0, :, 3]).max()) > 30.0 * DEG
-            or float(np.abs(trj.eta[0, :, 4]).max()) > 15.0 * DEG)
-    return {"terminated": bool(lost), "hull_contacts": hull,
-            "rms_accel_steering_ftps2": float(np.std(s[:, 6])) / FOOT, "rms_pitch_deg": float(np.std(s[:, 1])) / DEG}
+def _flight_metrics(trj, warmup: float, ctrl: AcsPolicy, model) -> dict[str, Any]:
+    """The evaluator's metrics (and its ``terminated`` criteria) for runs that do not go through ``evaluate``."""
+    mass_g = float(np.asarray(model.scal)[P_MASS]) * G
+    return metrics_from_trajectory(trj, warmup=warmup, bow_height_setpoint=ctrl.bow_height,
+                                   speed_setpoint=ctrl.speed_setpoint, mass_g=mass_g)
 
 
 def _jsonable(x: Any) -> Any:
@@ -319,6 +329,11 @@ def table(doc: dict[str, Any]) -> str:
                      f"{lin['k_trough_lin_per_s2']:.3f} 1/s^2 about {lin['trough_lin_ref_m']:+.3f} m; "
                      "small-signal (paper) max|err|<1Hz: "
                      + ", ".join(f"{k} {fmt(v, 0).strip()}" for k, v in small.items() if v is not None))
+    e16 = doc.get("eq16_kinematics")
+    if e16:
+        lines.append("H1 vs discrete (coh>thr) with regular waves of the shaped-noise model (eq 16 kinematics): "
+                     + ", ".join(f"{k} {fmt(v['max_abs_h1_vs_discrete_db_coherent'], 0).strip()}"
+                                 for k, v in e16.items() if v["max_abs_h1_vs_discrete_db_coherent"] is not None))
     rs = doc.get("random_sea", {})
     if rs.get("terminated"):
         lines.append(f"WARNING: the random-sea flight was lost (terminated; {rs.get('hull_contacts')} hull contacts): "

@@ -406,7 +406,8 @@ def discrete_from_record(record: ResponseRecord, f_hz: np.ndarray, *, settle_s: 
 def discrete_method(model: CraftModel, tr: TrimResult, controller: Controller | None, f_hz: np.ndarray, *,
                     speed: float, heading: float, amplitude: np.ndarray | None = None, dt: float = 0.01,
                     control_dt: float = 0.05, settle_s: float | None = None, n_periods: int = 8,
-                    min_fit_s: float = 20.0, linearity_ratio: float | None = 0.5) -> DiscreteResult:
+                    min_fit_s: float = 20.0, linearity_ratio: float | None = 0.5,
+                    wave_view: Any = None) -> DiscreteResult:
     """The paper's method: regular-wave runs of the closed-loop craft, all frequencies in one call.
 
     Args:
@@ -424,6 +425,9 @@ def discrete_method(model: CraftModel, tr: TrimResult, controller: Controller | 
         min_fit_s: Smallest fit window [s].
         linearity_ratio: Amplitude ratio of a second batch flown in the same call for the
             linearity check (None = no check).
+        wave_view: ``(f_hz, amplitude, duration) -> SeaView`` building the regular waves (default
+            Airy waves, :func:`regular_wave_view`); e.g. ``ShapedNoiseSea.regular_view`` for the
+            waves of the shaped-noise model (eq 16 kinematics).
 
     Returns:
         :class:`DiscreteResult` with the commanded amplitudes.
@@ -445,7 +449,7 @@ def discrete_method(model: CraftModel, tr: TrimResult, controller: Controller | 
     duration = settle + fit_s + 2.0 / float(f.min())
     ff, aa = (f, amp) if linearity_ratio is None else (np.concatenate([f, f]),
                                                        np.concatenate([amp, linearity_ratio * amp]))
-    view = regular_wave_view(ff, aa, speed, heading)
+    view = regular_wave_view(ff, aa, speed, heading) if wave_view is None else wave_view(ff, aa, duration)
     trj = fly(model, tr, view, controller, duration, dt=dt, control_dt=control_dt)
     res = discrete_from_record(record_from_trajectory(model, trj), ff, settle_s=settle, n_periods=n_periods,
                                min_fit_s=min_fit_s)

@@ -996,6 +996,45 @@ class ShapedNoiseSea:
             one * math.cos(self.chi), one * math.sin(self.chi), one * k_c, one * self.depth,
         )
 
+    def regular_view(self, f_e_hz: np.ndarray, amplitude: np.ndarray, duration: float) -> SeaView:
+        """Regular waves as this sea's model represents them: one craft (row) per encounter frequency.
+
+        Row i holds the sinusoid zeta = a_i cos(omega_e,i t) at the lead point with the orbital
+        velocities the fitted filters give it (u = a Re(G_u / G_h e^{j omega t}), w likewise), and
+        this sea's eq 16 delays and k_c depth decay. It is what the random sea of this model is
+        made of at that frequency, so the discrete method flown in it measures the transfer
+        functions the shaped-noise run obeys (the cross-spectral H1 check of the superposition).
+
+        Args:
+            f_e_hz: (F,) encounter frequencies [Hz] (> 0).
+            amplitude: (F,) or scalar elevation amplitudes [m] (> 0).
+            duration: Simulation time the table must cover [s] (> 0).
+        """
+        if self.fit is None:
+            raise ValueError("regular_view needs a sea with waves (this shaped_noise sea is calm)")
+        f = np.atleast_1d(np.asarray(f_e_hz, dtype=float))
+        a = np.broadcast_to(np.asarray(amplitude, dtype=float), f.shape)
+        if f.ndim != 1 or not np.all(np.isfinite(f)) or np.any(f <= 0.0):
+            raise ValueError(f"f_e_hz must be a 1-D array of positive encounter frequencies [Hz], got {f_e_hz!r}")
+        if not np.all(np.isfinite(a)) or np.any(a <= 0.0):
+            raise ValueError(f"amplitude must be positive [m], got {amplitude!r}")
+        duration = check_range("duration", duration, 0.0, 1e6, lo_open=True, unit="s")
+        w = 2.0 * math.pi * f
+        g = self.fit.response(w)  # (3, F)
+        ratio = g / g[0]
+        dt = self.dt
+        t = (np.arange(int(math.ceil(duration / dt)) + self.n_hist + 3) - self.n_hist) * dt
+        phasor = np.exp(1j * np.outer(w, t))  # (F, L)
+        table = np.ascontiguousarray(np.real(a[:, None, None] * ratio.T[:, None, :] * phasor[:, :, None]))
+        n = f.size
+        one = np.ones(n)
+        empty = np.zeros((n, 0))
+        return SeaView(
+            MODE_TABLE, empty, empty, empty, empty, empty, table, one * t[0], dt, one * self.delay0,
+            one * self.cdx, one * self.cdy, one * math.cos(self.chi), one * math.sin(self.chi),
+            one * self.fit.k_c, one * self.depth,
+        )
+
     def check_motion(
         self,
         speed: float | np.ndarray,

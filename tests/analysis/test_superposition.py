@@ -261,6 +261,30 @@ def test_cli_json_keys_and_plots(tmp_path, capsys):
     assert {"terminated", "hull_contacts", "rms_accel_steering_ftps2"} <= set(doc["random_sea"])
 
 
+def test_cli_linearisation_and_eq16_check(tmp_path, capsys):
+    """The ACS goes through the statistical method by default (small-signal errors kept in the JSON);
+    a shaped-noise run adds the H1 check against the model's own regular waves."""
+    from baselines.superpose import main
+
+    out = tmp_path / "out.json"
+    short = ["--duration-s", "24", "--segment-s", "6", "--warmup-s", "2", "--frequencies-hz", "0.3", "0.8",
+             "--settle-s", "5", "--no-linearity-check", "--no-progress", "--json", str(out)]
+    assert main(["--sea", "spectral"] + short) == 0
+    lin = json.loads(out.read_text())["meta"]["linearisation"]
+    assert lin["method"] == "statistical"
+    assert lin["sigma_h_predicted_m"] > 0 and len(lin["sigma_h_history_m"]) >= 2
+    assert lin["k_trough_lin_per_s2"] > 0 and set(lin["small_signal_max_abs_error_db_below_1hz"]) == set(sp.RESPONSES)
+    assert main(["--sea", "shaped_noise", "--linearisation", "small-signal"] + short) == 0
+    doc = json.loads(out.read_text())
+    assert doc["meta"]["linearisation"] == {"method": "small-signal"}
+    e16 = doc["eq16_kinematics"]
+    assert set(e16) == set(sp.RESPONSES) and len(e16["az_fwd"]["h1_vs_discrete_db"]) == 2
+    assert "eq 16 kinematics" in capsys.readouterr().out
+    with pytest.raises(SystemExit) as exc:
+        main(["--controller", "none", "--linearisation", "statistical"] + short)
+    assert exc.value.code == 2 and "linearisation" in capsys.readouterr().err
+
+
 @pytest.mark.parametrize("argv, name", [
     (["--speed-kn", "200"], "--speed-kn"),
     (["--heading-deg", "180"], "--heading-deg"),

@@ -379,3 +379,41 @@ def test_check_motion(head_pair):
         sea.check_motion(SPEED, math.radians(30.0))
     with pytest.raises(ValueError, match="spectral sea"):
         sea.check_motion(SPEED - 5.0)
+
+
+def test_regular_view_is_one_encounter_frequency_of_the_model(head_pair):
+    """Regular waves of the shaped-noise model: the CG sees a cos(omega_e t), w leads it by 90 deg with
+    the target velocity/elevation ratio, and the eq 16 delays and views are the random sea's."""
+    sea = head_pair(11)
+    f = np.array([0.2, 0.35, 0.6])
+    a = np.array([0.1, 0.2, 0.15])
+    view = sea.regular_view(f, a, 60.0)
+    rnd = sea.core_view_until(60.0)
+    assert view.mode == MODE_TABLE and view.table.shape[0] == 3
+    for name in ("delay0", "cdx", "cdy", "chi_cos", "chi_sin", "k_c", "s0"):
+        np.testing.assert_array_equal(getattr(view, name), np.repeat(getattr(rnd, name)[:1], 3))
+    t = np.arange(0.0, 55.0, 0.05) + 0.5 * sea.dt  # between samples: linear interpolation error
+    w_e = 2 * math.pi * f
+    fit = sea.fit
+    for i in range(3):
+        z, vn, ve, vd = np.array([sea_at(*view, i, tt + sea.delay0, 0.0, 0.0, sea.depth, 0.0, 0.0) for tt in t]).T
+        np.testing.assert_allclose(z, a[i] * np.cos(w_e[i] * t), atol=a[i] * (w_e[i] * sea.dt) ** 2)
+        # w (up) = -vd leads zeta by 90 deg: w = |R| a cos(w t + 90 deg) with |R|^2 the velocity/elevation target ratio
+        c_w = np.linalg.lstsq(np.stack([np.cos(w_e[i] * t), np.sin(w_e[i] * t)], 1), -vd, rcond=None)[0]
+        phase = math.degrees(math.atan2(c_w[1], c_w[0]))  # w = A cos(wt) + B sin(wt) = |.| cos(wt - phase)
+        assert -phase == pytest.approx(90.0, abs=3.0)
+        k = int(np.argmin(np.abs(fit.omega_e - w_e[i])))
+        ratio_target = math.sqrt(fit.targets[2, k] / fit.targets[0, k])
+        assert math.hypot(*c_w) / a[i] == pytest.approx(ratio_target, rel=0.05)
+        assert ve == pytest.approx(np.zeros_like(ve), abs=1e-12)
+    # the aft foil sees the CG's wave 10 / (C + U) later, as in the random sea
+    lag = 10.0 / (sea.celerity + SPEED)
+    for tt in (7.0, 23.1):
+        np.testing.assert_allclose(sea_at(*view, 1, tt + lag, -10.0, 0.0, sea.depth, -10.0, 0.0),
+                                   sea_at(*view, 1, tt, 0.0, 0.0, sea.depth, 0.0, 0.0), rtol=1e-9, atol=1e-12)
+    with pytest.raises(ValueError, match="f_e_hz"):
+        sea.regular_view(np.array([0.2, -1.0]), 0.1, 10.0)
+    with pytest.raises(ValueError, match="amplitude"):
+        sea.regular_view(f, 0.0, 10.0)
+    with pytest.raises(ValueError, match="duration"):
+        sea.regular_view(f, a, float("nan"))
