@@ -245,10 +245,16 @@ def main(argv: list[str] | None = None) -> int:
                         segment_s=min(60.0, args.duration_s / 4.0))  # Welch segments: 60 s, or 4 per record
         plot_superposition(sup, args.out)
         md += ("\n## Linear superposition (Figs 8-10; `hydrofoil-superpose --controller acs --sea-state upper-4`)\n\n"
-               "| response | max abs error < 1 Hz, unflagged [dB] | paper |\n|---|---|---|\n")
+               "| response | max abs error < 1 Hz, unflagged, statistically linearised ACS [dB] "
+               "| same, small-signal (the paper's method) [dB] | paper |\n|---|---|---|---|\n")
+        small = sup["json"]["meta"]["linearisation"].get("small_signal_max_abs_error_db_below_1hz", {})
+
+        def fmt(v: float | None) -> str:
+            return "-" if v is None else f"{v:.2f}"
+
         for name, r in sup["json"]["responses"].items():
-            v = r["max_abs_error_db_below_1hz"]
-            md += f"| {name} | {'-' if v is None else f'{v:.2f}'} | +-3 dB (except where broached) |\n"
+            md += (f"| {name} | {fmt(r['max_abs_error_db_below_1hz'])} | {fmt(small.get(name))} "
+                   "| +-3 dB (except where broached) |\n")
         figs = "fig2-fig10"
     md += f"\nWall time {time.perf_counter() - started:.0f} s. Figures in this folder ({figs} PNG).\n"
     with open(os.path.join(args.out, "summary.md"), "w") as fh:
