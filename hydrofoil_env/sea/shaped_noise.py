@@ -598,6 +598,10 @@ def fit_shaped_noise(
 
     Returns:
         The fitted filters, scaled so that each output's stationary variance equals its target m0.
+        Memoised per process: the same inputs return the same (shared, not to be modified) object.
+        A fresh fit of the same inputs can differ in the last bits (2e-13 to 3e-11 in the
+        filter matrices). That happens after large allocations in the same process, such as a
+        long ``generate``, even with BLAS on one thread; the cause is not found.
     """
     if not isinstance(spectrum, WaveSpectrum):
         raise TypeError(f"spectrum must be a WaveSpectrum, got {type(spectrum).__name__}")
@@ -607,7 +611,30 @@ def fit_shaped_noise(
     heading = _wrap(check_finite("heading", heading))
     depth = check_range("depth", depth, 0.0, 50.0, unit="m")
     if n_pole_pairs is not None:
-        return _fit_once(spectrum, speed, heading, depth, check_int("n_pole_pairs", n_pole_pairs, 2, 8))
+        n_pole_pairs = check_int("n_pole_pairs", n_pole_pairs, 2, 8)
+    key = (spectrum.kind, spectrum.hs, spectrum.tp, spectrum.gamma, repr(spectrum.wind_speed), speed, heading, depth,
+           n_pole_pairs)
+    hit = _FITS.get(key)
+    if hit is None:
+        hit = _fit_auto(spectrum, speed, heading, depth, n_pole_pairs)
+        if len(_FITS) >= _FITS_MAX:
+            _FITS.pop(next(iter(_FITS)))
+        _FITS[key] = hit
+    return hit
+
+
+_FITS: dict[tuple, ShapedNoiseFit] = {}
+_FITS_MAX = 32
+"""Fits memoised per process (oldest dropped first). Besides saving the ~1 s fit, it makes every sea of
+the same inputs in one process use the same filters. Fresh fits are not reproducible to the last
+bit (see :func:`fit_shaped_noise`)."""
+
+
+def _fit_auto(spectrum: WaveSpectrum, speed: float, heading: float, depth: float,
+              n_pole_pairs: int | None) -> ShapedNoiseFit:
+    """The fixed-order fit, or the automatic order choice of :func:`fit_shaped_noise`."""
+    if n_pole_pairs is not None:
+        return _fit_once(spectrum, speed, heading, depth, n_pole_pairs)
     best, score = None, math.inf
     for p in AUTO_POLE_PAIRS:
         fit = _fit_once(spectrum, speed, heading, depth, p)

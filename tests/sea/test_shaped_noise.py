@@ -417,3 +417,13 @@ def test_regular_view_is_one_encounter_frequency_of_the_model(head_pair):
         sea.regular_view(f, 0.0, 10.0)
     with pytest.raises(ValueError, match="duration"):
         sea.regular_view(f, a, float("nan"))
+
+
+def test_fit_is_memoised_per_inputs(fits):
+    """The same inputs return the same fit object (one set of filters per process); others refit."""
+    again = fit_shaped_noise(SEA, speed=SPEED, heading=0.0)
+    assert again is fits["head"]
+    assert fit_shaped_noise(SEA, speed=SPEED, heading=0.0, n_pole_pairs=4) is not again
+    assert fit_shaped_noise(SEA, speed=SPEED, heading=0.0, depth=2.5) is not again
+    a = ShapedNoiseSea(SEA, speed=SPEED, heading=0.0, rng=np.random.default_rng(1), dt=0.05)
+    assert a.fit is again
