@@ -13,7 +13,7 @@ Every strip quarter-chord point, strut and immersed hull station gets its own se
 submergence under the instantaneous surface ``h = z_NED + zeta`` and the velocity through the
 water ``v + w x r - R^T v_orbital``. Hull stations are only sampled when they could touch the
 water (``z_keel_NED + zeta_bound > 0``). With ``held`` (the core's ``sea_sampling="step"``) the sea
-of each point is taken from a once-per-step sample (:func:`sea_or_held`) instead; the point
+of each point is taken from a once-per-step sample (:func:`sample_points`) instead; the point
 positions, depths and velocities are still this state's.
 """
 
@@ -127,7 +127,7 @@ LINE_MIN_POINTS = 3
 """Shortest row evaluated by phasor recurrence (shorter ones are sampled point by point)."""
 
 __all__ = ["LineSet", "derivative", "derivative_inline", "hold_context", "held_point", "line_scratch", "point_lines",
-           "sea_or_held", "sea_point", "sea_sample"]
+           "sample_points", "sea_point", "sea_sample"]
 
 
 @njit(cache=True, nogil=True)
@@ -194,32 +194,6 @@ def sea_sample(s, i, t, x, y, z, dx_b, dy_b):
     depth = z if z > 0.0 else 0.0
     fac = math.exp(-s.k_c[i] * (depth - s.s0[i]))
     return zeta, fac * uh * s.chi_cos[i], fac * uh * s.chi_sin[i], -fac * w
-
-
-@njit(inline="always")
-def sea_or_held(s, i, t, nx, ny, nz, rx, ry, rz, held, hold, j, ctx):
-    """The sea at point j: sampled now at (nx, ny, nz, t), or, if ``held``, the once-per-step sample.
-
-    Held mode (``sea_sampling="step"``): row j of ``hold`` (zeta, v_n, v_e, v_d, filled) is
-    sampled on first use in the step at the midpoint time ``ctx[18]`` and the position
-    :func:`held_point` predicted from the step-start state, and reused by the later stages.
-    """
-    if held and hold[j, 4] != 0.0:
-        return hold[j, 0], hold[j, 1], hold[j, 2], hold[j, 3]
-    if held:
-        sx, sy, sz = held_point(ctx, rx, ry, rz)
-        ts = ctx[18]
-    else:
-        sx, sy, sz = nx, ny, nz
-        ts = t
-    zeta, vn, ve, vd = sea_sample(s, i, ts, sx, sy, sz, rx, ry)
-    if held:
-        hold[j, 0] = zeta
-        hold[j, 1] = vn
-        hold[j, 2] = ve
-        hold[j, 3] = vd
-        hold[j, 4] = 1.0
-    return zeta, vn, ve, vd
 
 
 @njit(inline="always")
@@ -348,7 +322,7 @@ def line_scratch(sea, i, n_pts):
 
 @njit(inline="always")
 def fill_line(sea, i, L, lines, pre, scr, c, buf):
-    """Sample the sea at every point of row L into ``buf`` (rows of :func:`sea_or_held`'s hold layout).
+    """Sample the sea at every point of row L into ``buf`` (rows of the hold layout of :func:`sample_points`).
 
     ``c`` is a :func:`held_point` context: the step start (held sea: midpoint time and predicted
     points) or the current state with dt/2 = 0 (sea sampled now at the points). The row's NED start
@@ -370,19 +344,67 @@ def fill_line(sea, i, L, lines, pre, scr, c, buf):
                         c[20], scr, buf, lines.rows[L, 1:1 + m])
 
 
-@njit(inline="always")
-def sea_at_point(sea, i, t, nx, ny, nz, rx, ry, rz, held, hold, j, ctx, lines, ln, use_line):
-    """The sea at point j: from its row if ``use_line`` and j lies on one, else :func:`sea_or_held`.
+@njit(cache=True, nogil=True)
+def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx, lines, ln, use_lines):
+    """Sample the sea of every point this evaluation reads, into ``hold`` (held) or ``ln[2]`` (now).
 
-    A row is sampled (:func:`fill_line`) at the first use of one of its points in an evaluation
-    (sea sampled now) or in a step (held sea).
+    One call per derivative evaluation, before the strip, strut and hull loops, which then only read
+    rows (zeta, v_n, v_e, v_d, filled) of that buffer. Keeping the per-point work out of inlined
+    helpers that take the sea view matters: numba reference-counts every array of a tuple bound to
+    an inlined function's argument, which cost ~70 % of a calm-water evaluation. ``ln[3]`` holds the
+    current state's :func:`held_point` context (R, p, dt/2 = 0, time). Points: strips, struts (at
+    ``T_ZSAMPLE``) and the hull stations that could touch the water (``z_keel + zeta_bound >= 0``,
+    every one if ``full``). Held mode samples a point once per step (flag ``hold[j, 4]``) at the
+    step midpoint and its :func:`held_point` prediction; otherwise at the current time and point
+    ``p + R r``. Points on a row (``use_lines``) are sampled with their row (:func:`fill_line`).
     """
-    if use_line and lines.line_of[j] >= 0:
-        buf = hold if held else ln[2]
-        if buf[j, 4] == 0.0:
-            fill_line(sea, i, lines.line_of[j], lines, ln[0], ln[1], ctx if held else ln[3], buf)
-        return buf[j, 0], buf[j, 1], buf[j, 2], buf[j, 3]
-    return sea_or_held(sea, i, t, nx, ny, nz, rx, ry, rz, held, hold, j, ctx)
+    buf = hold if held else ln[2]
+    cn = ln[3]
+    line_of = lines.line_of
+    amp = sea.amp
+    fast = sea.mode == MODE_COMPONENTS and amp.shape[1] >= _FAST_ROW_MIN
+    calm = sea.mode == MODE_COMPONENTS and amp.shape[1] == 0
+    ns = strip.shape[0]
+    nt = strut.shape[0]
+    for j in range(ns + nt + hull.shape[0]):
+        if buf[j, 4] != 0.0:
+            continue
+        if j < ns:
+            rx, ry, rz = strip[j, S_X], strip[j, S_Y], strip[j, S_Z]
+        elif j < ns + nt:
+            rx, ry, rz = strut[j - ns, T_X], strut[j - ns, T_Y], strut[j - ns, T_ZSAMPLE]
+        else:
+            rx, ry, rz = hull[j - ns - nt, H_X], 0.0, hull[j - ns - nt, H_Z]
+            if cn[11] + cn[6] * rx + cn[8] * rz + zeta_bound < 0.0 and not full:
+                continue
+        if use_lines and line_of[j] >= 0:
+            fill_line(sea, i, line_of[j], lines, ln[0], ln[1], ctx if held else cn, buf)
+            continue
+        if calm:
+            zeta, vn, ve, vd = 0.0, 0.0, 0.0, 0.0
+        else:
+            if held:
+                sx, sy, sz = held_point(ctx, rx, ry, rz)
+                ts = ctx[18]
+            elif j < ns + nt:
+                sx = cn[9] + cn[0] * rx + cn[1] * ry + cn[2] * rz
+                sy = cn[10] + cn[3] * rx + cn[4] * ry + cn[5] * rz
+                sz = cn[11] + cn[6] * rx + cn[7] * ry + cn[8] * rz
+                ts = cn[18]
+            else:  # the hull stations' own expression (y = 0 dropped), as before
+                sx = cn[9] + cn[0] * rx + cn[2] * rz
+                sy = cn[10] + cn[3] * rx + cn[5] * rz
+                sz = cn[11] + cn[6] * rx + cn[8] * rz
+                ts = cn[18]
+            if fast:
+                zeta, vn, ve, vd = _fast_row(amp, sea.omega, sea.kx, sea.ky, sea.phase, i, ts, sx, sy, sz)
+            else:
+                zeta, vn, ve, vd = sea_sample(sea, i, ts, sx, sy, sz, rx, ry)
+        buf[j, 0] = zeta
+        buf[j, 1] = vn
+        buf[j, 2] = ve
+        buf[j, 3] = vd
+        buf[j, 4] = 1.0
 
 
 @njit(cache=True, nogil=True)
@@ -415,7 +437,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
             strut wetted depth, maximum keel immersion.
         diag: (ND,) output diagnostics (only written if ``full``).
         full: Also evaluate the diagnostics, sensors and every hull station.
-        held: Use the once-per-step sea of ``hold`` (see :func:`sea_or_held`) instead of sampling
+        held: Use the once-per-step sea of ``hold`` (see :func:`sample_points`) instead of sampling
             the sea at (t, this state's points); the bow sensor (``full`` only) is always sampled.
         hold: (NS + 3 + NH, 5) held sea per strip, strut, hull station (only used if ``held``).
         ctx: (20,) step-start context of :func:`held_point` (only used if ``held``).
@@ -459,17 +481,21 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
     R20 = -st
     R21 = ct * sf
     R22 = ct * cf
-    if use_lines and not held:  # the rows are sampled now, at this state's points
-        cn = ln[3]
-        cn[0], cn[1], cn[2], cn[3], cn[4], cn[5], cn[6], cn[7], cn[8] = R00, R01, R02, R10, R11, R12, R20, R21, R22
-        cn[9], cn[10], cn[11] = px, py, pz
-        for a in range(12, 18):
-            cn[a] = 0.0
-        cn[18] = t
-        cn[19] = 0.0
-        pb = ln[2]
-        for a in range(pb.shape[0]):
-            pb[a, 4] = 0.0
+    # the current state's point context (sampling now, and the hull stations' reach), then the sea
+    cn = ln[3]
+    cn[0], cn[1], cn[2], cn[3], cn[4], cn[5], cn[6], cn[7], cn[8] = R00, R01, R02, R10, R11, R12, R20, R21, R22
+    cn[9], cn[10], cn[11] = px, py, pz
+    for a in range(12, 18):
+        cn[a] = 0.0
+    cn[18] = t
+    cn[19] = 0.0
+    if held:
+        sea_buf = hold
+    else:
+        sea_buf = ln[2]
+        for a in range(sea_buf.shape[0]):
+            sea_buf[a, 4] = 0.0
+    sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx, lines, ln, use_lines)
 
     X = 0.0
     Y = 0.0
@@ -496,10 +522,8 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         rx = strip[k, S_X]
         ry = strip[k, S_Y]
         rz = strip[k, S_Z]
-        nx = px + R00 * rx + R01 * ry + R02 * rz
-        ny = py + R10 * rx + R11 * ry + R12 * rz
         nz = pz + R20 * rx + R21 * ry + R22 * rz
-        zeta, vn, ve, vd = sea_at_point(sea, i, t, nx, ny, nz, rx, ry, rz, held, hold, k, ctx, lines, ln, use_lines)
+        zeta, vn, ve, vd = sea_buf[k, 0], sea_buf[k, 1], sea_buf[k, 2], sea_buf[k, 3]
         h = nz + zeta
         vx = uu + q * rz - rr * ry - (R00 * vn + R10 * ve + R20 * vd)
         vz = ww + p * ry - q * rx - (R02 * vn + R12 * ve + R22 * vd)
@@ -558,11 +582,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
     for s in range(strut.shape[0]):
         rx = strut[s, T_X]
         ry = strut[s, T_Y]
-        rz = strut[s, T_ZSAMPLE]
-        nx = px + R00 * rx + R01 * ry + R02 * rz
-        ny = py + R10 * rx + R11 * ry + R12 * rz
-        nz = pz + R20 * rx + R21 * ry + R22 * rz
-        zeta, vn, ve, vd = sea_or_held(sea, i, t, nx, ny, nz, rx, ry, rz, held, hold, ns + s, ctx)
+        zeta, vn, ve, vd = sea_buf[ns + s, 0], sea_buf[ns + s, 1], sea_buf[ns + s, 2], sea_buf[ns + s, 3]
         ztip = strut[s, T_ZTIP]
         length = ztip - strut[s, T_ZROOT]
         hw = pz + R20 * rx + R21 * ry + R22 * ztip + zeta
@@ -617,10 +637,8 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
             if nz + zeta_bound > dmax:
                 dmax = nz + zeta_bound
             continue
-        nx = px + R00 * rx + R02 * rz
-        ny = py + R10 * rx + R12 * rz
-        zeta, vn, ve, vd = sea_at_point(sea, i, t, nx, ny, nz, rx, 0.0, rz, held, hold, ns + 3 + j, ctx, lines, ln,
-                                        use_lines)
+        b = ns + 3 + j
+        zeta, vn, ve, vd = sea_buf[b, 0], sea_buf[b, 1], sea_buf[b, 2], sea_buf[b, 3]
         d = nz + zeta
         if d > dmax:
             dmax = d
