@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from ..constants import DEG, KNOT, G, deg_to_rad, ft_to_m, kn_to_mps
+from ..craft.dynamics import point_lines
 from ..craft.layout import (
     C_THROTTLE,
     D_SENS,
@@ -42,8 +43,8 @@ from ..craft.params import SensorParams, ref70, ref70_canard
 from ..sea.core_view import MODE_TABLE, SeaView
 from ..sea.factory import GENERATORS, make_sea, make_spectrum_from_selectors
 from ..sea.spectra import SPECTRA, WaveSpectrum
-from ..sim.core import PHYSICS_DT, SEA_SAMPLINGS, advance_final, evaluate, sea_bound
-from ..sim.state import CoreState
+from ..sim.core import PHYSICS_DT, SEA_SAMPLINGS, advance_final, evaluate, held_sampling, runs_serial, sea_bound
+from ..sim.state import CoreState, layout
 from ..sim.trim import TrimResult, trim
 from ..validation import check_choice, check_int, check_range
 from . import spaces
@@ -63,6 +64,7 @@ from .step_kernel import (  # noqa: F401  (the thresholds are part of this modul
     info_views,
     nonfinite_rows,
     post_step,
+    step_serial,
     step_times,
 )
 
@@ -474,6 +476,12 @@ class Batch:
         self._no_noise = np.zeros((0, N_SENS))
         self._max_steps = 0 if cfg.max_episode_steps is None else int(cfg.max_episode_steps)
         self._last_info = (np.zeros((N_FLOAT, n)), np.zeros((N_FLAG, n), dtype=bool))
+        # a batch the core runs serially (the single env) steps in one kernel call (step_serial)
+        self._serial = runs_serial(n)
+        self._n_diag = layout(self.model).n_diag
+        self._held = held_sampling(cfg.sea_sampling)
+        self._model_tuple = tuple(self.model)
+        self._lines_tuple = tuple(point_lines(self.model))
 
     # ---- helpers -------------------------------------------------------------------------
 
@@ -514,27 +522,21 @@ class Batch:
                         wave_height=ep.wave_height, wave_length=ep.wave_length, dt=cfg.physics_dt, n=1,
                         n_components=cfg.n_components)
 
-    def _noise(self, rows: np.ndarray | slice) -> np.ndarray:
-        """(m, 11) additive sensor noise of the rows at their current step, or (0, 11) without noise."""
+    def _noise(self, rows: np.ndarray | slice, steps: np.ndarray | None = None) -> np.ndarray:
+        """(m, 11) additive sensor noise of the rows at their current step (or ``steps``), or (0, 11) without noise."""
         if not self.cfg.sensor_noise:
             return self._no_noise
-        return counter_normal(self.noise_key[rows], self.steps[rows], N_SENS) * self.noise_rms
+        at = self.steps[rows] if steps is None else steps
+        return counter_normal(self.noise_key[rows], at, N_SENS) * self.noise_rms
 
     def _post(self, rows, diag, x, aux, u, u_prev, t, bad, reset):
         """Run :func:`~hydrofoil_env.envs.step_kernel.post_step` on the given rows (all: ``slice(None)``)."""
-        m = diag.shape[0]
-        measured = np.empty((m, N_SENS))
-        obs = np.empty((m, spaces.N_OBS), dtype=np.float32)
-        reward = np.zeros(m)
-        terminated = np.zeros(m, dtype=bool)
-        truncated = np.zeros(m, dtype=bool)
-        fb = np.empty((N_FLOAT, m))
-        bb = np.empty((N_FLAG, m), dtype=bool)
+        measured, obs, reward, terminated, truncated, fb, bb = out = _post_outputs(diag.shape[0])
         post_step(diag, x, aux, u, u_prev, self._noise(rows), self.h_set[rows], self.v_set[rows], self.theta0[rows],
                   self.psi_ref[rows], self.sn_speed[rows], self.steps[rows], t, bad, self._max_steps,
                   self.sea.table_mode, reset, self.scales, self.limits, self._wv, self.weight, self._foil_cols,
                   self._foil_count, measured, obs, reward, terminated, truncated, fb, bb)
-        return measured, obs, reward, terminated, truncated, fb, bb
+        return out
 
     # ---- reset ---------------------------------------------------------------------------
 
@@ -621,25 +623,60 @@ class Batch:
         cfg = self.cfg
         u = self.command(action)
         u_prev = self.u
-        t0, steps, t1 = step_times(self.steps, cfg.n_substeps, cfg.physics_dt)  # t1 = self.time after this step
-        self.sea.ensure(t0, cfg.dt)
-        # one kernel call: the substeps and the sensors/diagnostics at the new instant
         x = self.x.copy()
         aux = self.aux.copy()
-        diag = advance_final(self.model, x, aux, u, self.sea.view, t0, cfg.physics_dt, cfg.n_substeps, self.sea.zb,
-                             t1, sea_sampling=cfg.sea_sampling)
-        bad, any_bad = nonfinite_rows(x)
+        posted = None
+        if self._serial:  # one kernel call: times, substeps, end-state diagnostics, finiteness, post-step
+            posted, diag, t1, steps, bad, any_bad = self._step_serial(x, aux, u, u_prev)
+        else:
+            t0, steps, t1 = step_times(self.steps, cfg.n_substeps, cfg.physics_dt)  # t1 = self.time after this step
+            self.sea.ensure(t0, cfg.dt)
+            # one kernel call: the substeps and the sensors/diagnostics at the new instant
+            diag = advance_final(self.model, x, aux, u, self.sea.view, t0, cfg.physics_dt, cfg.n_substeps,
+                                 self.sea.zb, t1, sea_sampling=cfg.sea_sampling)
+            bad, any_bad = nonfinite_rows(x)
         if any_bad:  # keep the last finite state for these rows; they terminate below
             x[bad] = self.x[bad]
             rows = np.flatnonzero(bad)
             _, diag[rows] = evaluate(self.model, CoreState(x[rows], aux[rows]), u[rows], self.sea.rows_view(rows),
                                      t1[rows], zeta_bound=self.sea.zb[rows])
+            posted = None
         self.x = x
         self.aux = aux
         self.u = u
         self.steps = steps
-        measured, obs, reward, terminated, truncated, fb, bb = self._post(slice(None), diag, x, aux, u, u_prev, t1,
-                                                                          bad, False)
+        if posted is None:
+            posted = self._post(slice(None), diag, x, aux, u, u_prev, t1, bad, False)
+        measured, obs, reward, terminated, truncated, fb, bb = posted
         self.measured = measured
         self._last_info = (fb, bb)
         return obs, reward, terminated, truncated
+
+    def _step_serial(self, x, aux, u, u_prev):
+        """The core and post-step of :meth:`step_arrays` in one :func:`step_serial` call (serial batches).
+
+        Returns:
+            (post-step outputs as :meth:`_post`'s, or None if a row went non-finite, diag, t1, steps, bad, any_bad).
+        """
+        cfg = self.cfg
+        n = self.n
+        if self.sea.table_mode:
+            self.sea.ensure(self.time, cfg.dt)
+        diag = np.empty((n, self._n_diag))
+        t1 = np.empty(n)
+        steps = np.empty(n, dtype=np.int64)
+        bad = np.empty(n, dtype=bool)
+        out = _post_outputs(n)
+        any_bad = step_serial(self._model_tuple, tuple(self.sea.view), self._lines_tuple, x, aux, u, u_prev,
+                              self.steps, cfg.n_substeps, cfg.physics_dt, self.sea.zb, self._held,
+                              np.empty((n, x.shape[1])), diag, t1, steps, bad, self._noise(slice(None), self.steps + 1),
+                              self.h_set, self.v_set, self.theta0, self.psi_ref, self.sn_speed, self._max_steps,
+                              self.sea.table_mode, self.scales, self.limits, self._wv, self.weight, self._foil_cols,
+                              self._foil_count, *out)
+        return (None if any_bad else out), diag, t1, steps, bad, any_bad
+
+
+def _post_outputs(m: int) -> tuple:
+    """Fresh output arrays of :func:`~hydrofoil_env.envs.step_kernel.post_step` for m craft."""
+    return (np.empty((m, N_SENS)), np.empty((m, spaces.N_OBS), dtype=np.float32), np.zeros(m), np.zeros(m, dtype=bool),
+            np.zeros(m, dtype=bool), np.empty((N_FLOAT, m)), np.empty((N_FLAG, m), dtype=bool))

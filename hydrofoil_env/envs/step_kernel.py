@@ -31,12 +31,13 @@ from ..craft.layout import (
     N_SENS,
     SENSOR_NAMES,
 )
+from ..sim.core import _advance_flat
 from .rewards import REWARD_TERMS, reward_terms_row
 from .spaces import observe_row, wrap_angle
 
 __all__ = ["FLAG_FIELDS", "FLOAT_FIELDS", "MAX_HULL_LOAD", "MAX_KEEL_IMMERSION", "MAX_PITCH", "MAX_ROLL",
            "MIN_FOIL_DEPTH", "MIN_SPEED_FRACTION", "SHAPED_NOISE_HEADING_TOL", "SHAPED_NOISE_SPEED_TOL", "info_row",
-           "info_views", "nonfinite_rows", "post_step", "step_times"]
+           "info_views", "nonfinite_rows", "post_step", "step_serial", "step_times"]
 
 # Episode end (crash) thresholds.
 MAX_ROLL = 30.0 * DEG
@@ -203,6 +204,38 @@ def nonfinite_rows(x):
                 found = True
                 break
     return bad, found
+
+
+@njit(cache=True, nogil=True)
+def step_serial(m, s, ln, x, aux, u, u_prev, steps, n_substeps, physics_dt, zb, held, fin_xdot, diag, t1, s1, bad,
+                noise, h_set, v_set, theta0, psi_ref, sn_speed, max_steps, table_mode, scales, limits, wv, weight,
+                foil_cols, foil_count, measured, obs, reward, terminated, truncated, fb, bb):
+    """One agent step of n craft in one call, for a batch the core runs serially (the single env).
+
+    The same kernels, in the same order, as the step through Python: :func:`step_times`, the core's
+    ``n_substeps`` RK4 steps with the end-state diagnostics (``advance_final``'s kernel call; ``m``,
+    ``s``, ``ln`` are ``tuple(model)``, ``tuple(sea view)``, ``tuple(point_lines(model))``),
+    :func:`nonfinite_rows`, then :func:`post_step`. ``x`` and ``aux`` are advanced in place; ``t1``,
+    ``s1`` (time [s] and step count after the step), ``bad`` and ``diag`` are outputs; ``noise`` is
+    the sensor noise of the new step. The other arguments are :func:`post_step`'s.
+
+    Returns:
+        True if a row went non-finite: :func:`post_step` was then not run (the caller restores those
+        rows and posts).
+    """
+    t0, s_new, t_new = step_times(steps, n_substeps, physics_dt)
+    t1[:] = t_new
+    s1[:] = s_new
+    e = np.empty((x.shape[0], 0, 0))
+    _advance_flat(m, s, ln, x, u, aux, t0, physics_dt, n_substeps, zb, e, e, e, False, held, True, t1, fin_xdot, diag)
+    b, any_bad = nonfinite_rows(x)
+    bad[:] = b
+    if any_bad:
+        return True
+    post_step(diag, x, aux, u, u_prev, noise, h_set, v_set, theta0, psi_ref, sn_speed, s1, t1, bad, max_steps,
+              table_mode, False, scales, limits, wv, weight, foil_cols, foil_count, measured, obs, reward, terminated,
+              truncated, fb, bb)
+    return False
 
 
 def info_views(fb: np.ndarray, bb: np.ndarray, keys: tuple[str, ...]) -> dict[str, np.ndarray]:
