@@ -495,7 +495,17 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         sea_buf = ln[2]
         for a in range(sea_buf.shape[0]):
             sea_buf[a, 4] = 0.0
-    sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx, lines, ln, use_lines)
+    need = True
+    if held and hold[0, 4] != 0.0:  # strips and struts sampled this step: is a reachable hull station missing?
+        need = False
+        nt = strut.shape[0]
+        for j in range(hull.shape[0]):
+            if hold[ns + nt + j, 4] == 0.0 and not (pz + R20 * hull[j, H_X] + R22 * hull[j, H_Z] + zeta_bound < 0.0
+                                                    and not full):
+                need = True
+                break
+    if need:  # (a call binds ~25 arrays, each reference-counted: skip it when there is nothing to sample)
+        sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx, lines, ln, use_lines)
 
     X = 0.0
     Y = 0.0
