@@ -667,9 +667,10 @@ class Batch:
         steps = np.empty(n, dtype=np.int64)
         bad = np.empty(n, dtype=bool)
         out = _post_outputs(n)
+        noise = self._noise(slice(None), self.steps + 1) if cfg.sensor_noise else self._no_noise
         any_bad = step_serial(self._model_tuple, tuple(self.sea.view), self._lines_tuple, x, aux, u, u_prev,
                               self.steps, cfg.n_substeps, cfg.physics_dt, self.sea.zb, self._held,
-                              np.empty((n, x.shape[1])), diag, t1, steps, bad, self._noise(slice(None), self.steps + 1),
+                              np.empty((n, x.shape[1])), diag, t1, steps, bad, noise,
                               self.h_set, self.v_set, self.theta0, self.psi_ref, self.sn_speed, self._max_steps,
                               self.sea.table_mode, self.scales, self.limits, self._wv, self.weight, self._foil_cols,
                               self._foil_count, *out)
