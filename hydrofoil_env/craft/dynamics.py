@@ -26,7 +26,7 @@ import numpy as np
 from numba import njit
 
 from ..sea.core_view import MODE_COMPONENTS, sea_at
-from ..sea.spectral import components_line_row, line_constants
+from ..sea.spectral import components_line_row_attached, line_constants, shift_phasors
 from ..sea.spectral import components_point_fast_row as _fast_row
 from .actuators import servo_rate
 from .foils import froude_ratio, strip_coefficients, strip_force
@@ -242,11 +242,17 @@ class LineSet(NamedTuple):
     Point indices are those of the held-sea array: strips 0..NS-1, struts NS..NS+2, hull stations
     NS+3.. . ``line_of[j]``: row of point j or -1; ``rows[L, 0]``: point count M of row L, then its
     M point indices in order; ``geo[L]``: body offset of the first point and the spacing [m].
+    Struts whose sample point is a strip-row point shifted by the one body offset ``att_shift`` [m]
+    (straight up or down the strut) are attached to that row point: ``att[L, 0]``: number of
+    attached points of row L, ``att[L, 1 + m]``: the point attached to its m-th point or -1
+    (:func:`~hydrofoil_env.sea.spectral.components_line_row_attached`).
     """
 
     line_of: np.ndarray  # (P,) int64
     rows: np.ndarray  # (L, 1 + max M) int64
     geo: np.ndarray  # (L, 6) float [m]
+    att: np.ndarray  # (L, 1 + max M) int64
+    att_shift: np.ndarray  # (3,) float [m]
 
 
 def _runs(ids: list[int], r: np.ndarray, fixed: tuple[int, int], along: int, out: list) -> None:
@@ -273,19 +279,20 @@ def _runs(ids: list[int], r: np.ndarray, fixed: tuple[int, int], along: int, out
                 a += 1
 
 
-_LINE_CACHE: dict[tuple[int, int], tuple[np.ndarray, np.ndarray, LineSet]] = {}
+_LINE_CACHE: dict[tuple[int, int, int], tuple[np.ndarray, np.ndarray, np.ndarray, LineSet]] = {}
 
 
 def point_lines(model) -> LineSet:
     """The :class:`LineSet` of a craft model (cached per model arrays).
 
     Foil strips sharing (x, z) and hull stations sharing z (all at y = 0), sorted along the row;
-    runs of at least ``LINE_MIN_POINTS`` points equally spaced to ``LINE_TOL``.
+    runs of at least ``LINE_MIN_POINTS`` points equally spaced to ``LINE_TOL``; struts above or
+    below a strip-row point attached to it (:func:`_attach_struts`).
     """
-    key = (id(model.strip), id(model.hull))
+    key = (id(model.strip), id(model.hull), id(model.strut))
     hit = _LINE_CACHE.get(key)
-    if hit is not None and hit[0] is model.strip and hit[1] is model.hull:
-        return hit[2]
+    if hit is not None and hit[0] is model.strip and hit[1] is model.hull and hit[2] is model.strut:
+        return hit[3]
     ns = model.strip.shape[0]
     n_pts = ns + 3 + model.hull.shape[0]
     r = np.zeros((n_pts, 3))
@@ -304,44 +311,78 @@ def point_lines(model) -> LineSet:
         line_of[run] = L
         geo[L, :3] = r0
         geo[L, 3:] = d
-    out = LineSet(line_of, rows, geo)
-    _LINE_CACHE[key] = (model.strip, model.hull, out)
+    att = np.full(rows.shape, -1, dtype=np.int64)
+    att[:, 0] = 0
+    shift = _attach_struts(model, rows, line_of, att)
+    out = LineSet(line_of, rows, geo, att, shift)
+    _LINE_CACHE[key] = (model.strip, model.hull, model.strut, out)
     return out
+
+
+def _attach_struts(model, rows: np.ndarray, line_of: np.ndarray, att: np.ndarray) -> np.ndarray:
+    """Attach each strut whose (x, y) is a strip-row point's, at one common z offset, to that point (in ``att``).
+
+    Returns:
+        The common body offset of the attached strut points from their row points [m] (zeros if none).
+    """
+    ns = model.strip.shape[0]
+    shift = None
+    for s in range(model.strut.shape[0]):
+        sx, sy, sz = model.strut[s, T_X], model.strut[s, T_Y], model.strut[s, T_ZSAMPLE]
+        for k in range(ns):
+            L = line_of[k]
+            if L < 0 or abs(model.strip[k, S_X] - sx) > LINE_TOL or abs(model.strip[k, S_Y] - sy) > LINE_TOL:
+                continue
+            dz = float(sz - model.strip[k, S_Z])
+            if shift is None:
+                shift = dz
+            if dz == shift:
+                m = int(np.flatnonzero(rows[L, 1:1 + rows[L, 0]] == k)[0])
+                att[L, 1 + m] = ns + s
+                att[L, 0] += 1
+            break
+    return np.array([0.0, 0.0, 0.0 if shift is None else shift])
 
 
 @njit(cache=True, nogil=True)
 def line_scratch(sea, i, n_pts):
-    """Per-craft scratch of the row sampler: (pre (4, N), k_max in cnow[20], scr (6, N), pbuf (P, 5), cnow (21,))."""
+    """Per-craft scratch of the row sampler: (pre (4, N), k_max in cnow[20], scr (9, N), pbuf (P, 5), cnow (21,))."""
     n_comp = sea.amp.shape[1]
     pre = np.empty((4, n_comp))
     cnow = np.zeros(21)
     if sea.mode == MODE_COMPONENTS and n_comp >= _FAST_ROW_MIN:
         cnow[20] = line_constants(sea.amp, sea.omega, sea.kx, sea.ky, i, pre)
-    return pre, np.empty((6, n_comp)), np.zeros((n_pts, 5)), cnow
+    return pre, np.empty((9, n_comp)), np.zeros((n_pts, 5)), cnow
 
 
 @njit(inline="always")
-def fill_line(sea, i, L, lines, pre, scr, c, buf):
-    """Sample the sea at every point of row L into ``buf`` (rows of the hold layout of :func:`sample_points`).
-
-    ``c`` is a :func:`held_point` context: the step start (held sea: midpoint time and predicted
-    points) or the current state with dt/2 = 0 (sea sampled now at the points). The row's NED start
-    and spacing follow from the same affine map as each point's.
-    """
-    g = lines.geo
-    r0x, r0y, r0z = g[L, 0], g[L, 1], g[L, 2]
-    dx, dy, dz = g[L, 3], g[L, 4], g[L, 5]
-    p0x, p0y, p0z = held_point(c, r0x, r0y, r0z)
+def ned_offset(c, dx, dy, dz):
+    """NED image of the body offset (dx, dy, dz) [m] under the affine map of :func:`held_point`."""
     hd = c[19]
     bx = dx + hd * (c[16] * dz - c[17] * dy)
     by = dy + hd * (c[17] * dx - c[15] * dz)
     bz = dz + hd * (c[15] * dy - c[16] * dx)
-    sx = c[0] * bx + c[1] * by + c[2] * bz
-    sy = c[3] * bx + c[4] * by + c[5] * bz
-    sz = c[6] * bx + c[7] * by + c[8] * bz
+    return (c[0] * bx + c[1] * by + c[2] * bz,
+            c[3] * bx + c[4] * by + c[5] * bz,
+            c[6] * bx + c[7] * by + c[8] * bz)
+
+
+@njit(inline="always")
+def fill_line(sea, i, L, lines, pre, scr, c, buf, dz_att):
+    """Sample the sea at every point of row L (and its attached struts) into ``buf`` (hold layout).
+
+    ``c`` is a :func:`held_point` context: the step start (held sea: midpoint time and predicted
+    points) or the current state with dt/2 = 0 (sea sampled now at the points). The row's NED start
+    and spacing follow from the same affine map as each point's. ``scr[6:9]`` must hold the shift
+    factors of ``lines.att_shift`` (:func:`~hydrofoil_env.sea.spectral.shift_phasors`) if the row
+    has attached points; ``dz_att`` is the NED z of that shift [m].
+    """
+    g = lines.geo
+    p0x, p0y, p0z = held_point(c, g[L, 0], g[L, 1], g[L, 2])
+    sx, sy, sz = ned_offset(c, g[L, 3], g[L, 4], g[L, 5])
     m = lines.rows[L, 0]
-    components_line_row(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, i, c[18], p0x, p0y, p0z, sx, sy, sz, pre,
-                        c[20], scr, buf, lines.rows[L, 1:1 + m])
+    components_line_row_attached(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, i, c[18], p0x, p0y, p0z, sx, sy, sz,
+                                 pre, c[20], scr, buf, lines.rows[L, 1:1 + m], lines.att[L, 1:1 + m], dz_att)
 
 
 @njit(cache=True, nogil=True)
@@ -366,6 +407,8 @@ def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx,
     calm = sea.mode == MODE_COMPONENTS and amp.shape[1] == 0
     ns = strip.shape[0]
     nt = strut.shape[0]
+    shifted = False
+    dz_att = 0.0
     for j in range(ns + nt + hull.shape[0]):
         if buf[j, 4] != 0.0:
             continue
@@ -378,7 +421,14 @@ def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx,
             if cn[11] + cn[6] * rx + cn[8] * rz + zeta_bound < 0.0 and not full:
                 continue
         if use_lines and line_of[j] >= 0:
-            fill_line(sea, i, line_of[j], lines, ln[0], ln[1], ctx if held else cn, buf)
+            L = line_of[j]
+            c = ctx if held else cn
+            if lines.att[L, 0] > 0 and not shifted:  # the shift factors of the attached struts, once per call
+                shifted = True
+                a = lines.att_shift
+                dx, dy, dz_att = ned_offset(c, a[0], a[1], a[2])
+                shift_phasors(sea.kx, sea.ky, ln[0], i, dx, dy, dz_att, ln[1])
+            fill_line(sea, i, L, lines, ln[0], ln[1], c, buf, dz_att)
             continue
         if calm:
             zeta, vn, ve, vd = 0.0, 0.0, 0.0, 0.0
@@ -771,7 +821,7 @@ def derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full):
     """
     n_pts = model.strip.shape[0] + 3 + model.hull.shape[0]
     e = np.zeros((1, 1), dtype=np.int64)
-    lines = LineSet(np.full(n_pts, -1, dtype=np.int64), e, np.zeros((1, 6)))
+    lines = LineSet(np.full(n_pts, -1, dtype=np.int64), e, np.zeros((1, 6)), e.copy(), np.zeros(3))
     _derivative_compiled(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full, False,
                          np.zeros((n_pts, 5)), np.zeros(20), lines, line_scratch(sea, i, n_pts), False)
 

@@ -41,7 +41,9 @@ Kernels. The field is exported unchanged to the craft core (mode 0 ``SeaView``, 
 * :func:`components_line_into`: a straight row of equally spaced points (foil strips) by phasor
   recurrence along the row, exact to rounding; :func:`components_line_row` the same on row i of
   the (n, N) arrays with precomputed constants (:func:`line_constants`), used by the craft core for
-  the foil strips and hull stations.
+  the foil strips and hull stations; :func:`components_line_row_attached` also samples points at one
+  fixed shift from row points (the craft's strut sample points above the foil strips) from the row's
+  phasors and the shift factors of :func:`shift_phasors`.
 * :func:`components_craft_batch` (serial) and :func:`components_craft_batch_parallel` (prange)
   over n craft; :func:`sea_points_into`: ``sea_at`` for all points of a craft, any view mode.
 """
@@ -356,6 +358,48 @@ def components_line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, 
         out: (P, >= 5) output: row ``rows[m]`` gets (zeta, v_n, v_e, v_d) of point m and out[., 4] = 1.
         rows: (M,) output rows; M sets the number of points.
     """
+    _line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k_max, scr, out, rows, rows, False,
+              0.0)
+
+
+@njit(cache=True, fastmath=_FM_POINT, nogil=True)
+def components_line_row_attached(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k_max, scr, out,
+                                 rows, att, dz_att):
+    """:func:`components_line_row` that also samples points attached to the row's points by one fixed shift.
+
+    Point m's attached point (output row ``att[m]`` >= 0) lies at p0 + m s + d; its phasor and depth
+    factor are point m's times the shift factors exp(i k.d), exp(-k d_z) of :func:`shift_phasors`,
+    in ``scr[6:9]``, so it costs one pass of sums instead of a fresh sin, cos and exp per component
+    (equal to the direct evaluation to ~1e-12 of the amplitude sum). Attached points are only
+    sampled where the row is wholly submerged, the attached point is at or below the mean surface
+    (NED z + ``dz_att`` >= 0) and max(k) |dz_att| <= 64; the others are left untouched
+    (``out[., 4]`` stays as it was) for the caller to sample directly.
+
+    Args:
+        scr: (9, N) scratch; rows 6-8 hold the shift factors.
+        att: (M,) output row of the point attached to row point m, or -1.
+        dz_att: NED z of the shift d [m].
+        (the rest as :func:`components_line_row`)
+    """
+    _line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k_max, scr, out, rows, att, True,
+              dz_att)
+
+
+@njit(cache=True, fastmath=_FM_PHASOR, nogil=True)
+def shift_phasors(kx, ky, pre, i, dx, dy, dz, scr):
+    """Shift factors cos, sin of k.d and exp(-k d_z) of row i into ``scr[6:9]`` for NED shift d [m]."""
+    k = pre[3]
+    for j in range(kx.shape[1]):
+        c, sn = _sincos(kx[i, j] * dx + ky[i, j] * dy)
+        scr[6, j] = c
+        scr[7, j] = sn
+        scr[8, j] = _exp_small(-k[j] * dz)
+
+
+@njit(inline="always")
+def _line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k_max, scr, out, rows, att, has_att,
+              dz_att):
+    """The row sampler of :func:`components_line_row` (and its attached points if ``has_att``)."""
     n_pts = rows.shape[0]
     z_last = p0z + (n_pts - 1) * sz
     if p0z >= 0.0 and z_last >= 0.0 and k_max * abs(sz) <= -_EXP_FLOOR:
@@ -385,7 +429,8 @@ def components_line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, 
         c, sn = _sincos(kx[i, j] * sx + ky[i, j] * sy)
         cs[j] = c
         ss[j] = sn
-    if d0 == 0.0 and dz == 0.0:  # a row at or above the mean surface (hull): exp(-k * 0) = 1 exactly
+    submerged = not (d0 == 0.0 and dz == 0.0)
+    if not submerged:  # a row at or above the mean surface (hull): exp(-k * 0) = 1 exactly
         for j in range(amp.shape[1]):
             eb[j] = 1.0
             es[j] = 1.0
@@ -394,11 +439,36 @@ def components_line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, 
             eb[j] = _exp_small(-k[j] * d0)
             es[j] = _exp_small(-k[j] * dz)
     amp_i = amp[i]
+    attach = has_att and submerged and k_max * abs(dz_att) <= -_EXP_FLOOR
     for m in range(n_pts):
+        if attach and att[m] >= 0 and p0z + m * sz + dz_att >= 0.0:
+            a = att[m]
+            out[a, 0], out[a, 1], out[a, 2], out[a, 3] = _shifted_point(amp_i, pre[0], pre[1], pre[2], cb, sb, eb,
+                                                                        scr[6], scr[7], scr[8])
+            out[a, 4] = 1.0
         r = rows[m]
         out[r, 0], out[r, 1], out[r, 2], out[r, 3] = _line_point(amp_i, pre[0], pre[1], pre[2], cb, sb, eb, cs,
                                                                  ss, es)
         out[r, 4] = 1.0
+
+
+@njit(inline="always")
+def _shifted_point(amp, aw, ux, uy, cb, sb, eb, ch, sh, eh):
+    """Sums of the point shifted from the current row point by the factors (ch, sh, eh); phasors unchanged."""
+    zs = 0.0
+    vn = 0.0
+    ve = 0.0
+    vd = 0.0
+    for j in range(amp.shape[0]):
+        c = cb[j] * ch[j] - sb[j] * sh[j]
+        sn = sb[j] * ch[j] + cb[j] * sh[j]
+        vel = aw[j] * (eb[j] * eh[j])
+        zs += amp[j] * c
+        uh = vel * c
+        vn += uh * ux[j]
+        ve += uh * uy[j]
+        vd -= vel * sn
+    return zs, vn, ve, vd
 
 
 @njit(cache=True, nogil=True)
@@ -703,8 +773,10 @@ __all__ = [
     "components_craft_into",
     "components_line_into",
     "components_line_row",
+    "components_line_row_attached",
     "components_point_fast",
     "components_point_fast_row",
     "line_constants",
     "sea_points_into",
+    "shift_phasors",
 ]

@@ -6,9 +6,16 @@ import pytest
 from hydrofoil_env.craft import build_model, ref70_canard
 from hydrofoil_env.craft.dynamics import LINE_TOL, derivative, point_lines
 from hydrofoil_env.craft.layout import D_KEEL_CLEAR, D_SENS, D_STRIP_H, SENSOR_NAMES
-from hydrofoil_env.craft.model import H_X, H_Z, S_X, S_Y, S_Z
+from hydrofoil_env.craft.model import H_X, H_Z, S_X, S_Y, S_Z, T_X, T_Y, T_ZSAMPLE
 from hydrofoil_env.sea.sea_states import resolve_spectrum
-from hydrofoil_env.sea.spectral import SpectralSea, components_line_row, components_point_fast_row, line_constants
+from hydrofoil_env.sea.spectral import (
+    SpectralSea,
+    components_line_row,
+    components_line_row_attached,
+    components_point_fast_row,
+    line_constants,
+    shift_phasors,
+)
 from hydrofoil_env.sim import CoreState, evaluate
 from hydrofoil_env.sim.state import layout
 
@@ -40,6 +47,60 @@ def test_point_lines_cover_the_rows_of_the_craft(model, craft):
         assert np.abs(pred - r[idx]).max() <= LINE_TOL
     assert np.all(lines.line_of[ns:ns + 3] == -1)  # struts are sampled one by one
     assert (lines.line_of >= 0).sum() == ns + m.hull.shape[0]
+
+
+@pytest.mark.parametrize("craft", ["ref70", "ref70_canard"])
+def test_struts_above_a_row_point_are_attached_to_it(model, craft):
+    m = model if craft == "ref70" else build_model(ref70_canard())
+    lines = point_lines(m)
+    ns = m.strip.shape[0]
+    attached = {}
+    for L in range(lines.rows.shape[0]):
+        n = lines.rows[L, 0]
+        for k, j in zip(lines.rows[L, 1:1 + n], lines.att[L, 1:1 + n], strict=True):
+            if j >= 0:
+                attached[int(j) - ns] = int(k)
+        assert lines.att[L, 0] == (lines.att[L, 1:1 + n] >= 0).sum()
+    # ref70: both forward struts on the forward foil, the aft strut on the aft foil; canard: the main foil's two
+    assert sorted(attached) == {"ref70": [0, 1, 2], "ref70_canard": [0, 1]}[craft]
+    for s, k in attached.items():
+        r_strut = m.strut[s, [T_X, T_Y, T_ZSAMPLE]]
+        assert np.abs(m.strip[k, [S_X, S_Y, S_Z]] + lines.att_shift - r_strut).max() <= LINE_TOL
+
+
+@pytest.mark.parametrize("z0, d_att", [(1.5, -0.855), (0.6, -0.855), (1.5, 0.7)], ids=["below", "att-above", "down"])
+def test_attached_points_equal_direct_points(z0, d_att):
+    """Points at a fixed shift from row points, from the row's phasors, equal direct sampling to ~1e-12."""
+    sea = _sea(5, spreading=5.0)
+    n_comp = sea.amp.shape[1]
+    pre = np.empty((4, n_comp))
+    k_max = line_constants(sea.amp, sea.omega, sea.kx, sea.ky, 0, pre)
+    rows = np.array([0, 1, 2, 3, 4], dtype=np.int64)
+    att = np.array([-1, 5, -1, 6, 7], dtype=np.int64)
+    p0 = np.array([-3512.4, 77.1, z0])
+    step = np.array([0.02, 0.6, -0.01])
+    d = np.array([0.13, -0.04, d_att])
+    scr = np.empty((9, n_comp))
+    shift_phasors(sea.kx, sea.ky, pre, 0, *d, scr)
+    out = np.zeros((9, 5))
+    t = 133.7
+    components_line_row_attached(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, 0, t, *p0, *step, pre, k_max, scr,
+                                 out, rows, att, d[2])
+    scale = np.array([np.abs(sea.amp).sum()] + 3 * [np.abs(sea.amp * sea.omega).sum()])
+    sampled = 0
+    for m, a in enumerate(att):
+        p = p0 + m * step + d
+        if a < 0:
+            continue
+        if p[2] < 0.0:  # above the mean surface: left for direct sampling
+            assert np.all(out[a] == 0.0)
+            continue
+        ref = np.array(components_point_fast_row(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, 0, t, *p))
+        assert out[a, 4] == 1.0
+        assert np.all(np.abs(out[a, :4] - ref) <= 1e-12 * scale)
+        sampled += 1
+    assert sampled == (0 if z0 + d_att < 0.0 else 3)
+    assert np.all(out[8] == 0.0)
 
 
 @pytest.mark.parametrize("z0, dz", [(1.5, 0.05), (-2.0, 0.1), (-0.3, 0.2), (30.0, -0.8)],
