@@ -6,7 +6,8 @@ state of n craft with ``reset_rows`` and ``step``). Per agent step, whatever n i
 fixed number of calls: the ACS law (residual mode), one core call of ``n_substeps`` RK4 steps
 that also returns the sensors and diagnostics at the new instant
 (:func:`~hydrofoil_env.sim.core.advance_final`; equal to :func:`~hydrofoil_env.sim.core.evaluate`
-there), and one fused kernel (:func:`~hydrofoil_env.envs.step_kernel.post_step`) for the
+there), and one fused kernel (:func:`~hydrofoil_env.envs.step_kernel.finish_step`: finiteness, then
+:func:`~hydrofoil_env.envs.step_kernel.post_step`) for the
 measured sensors, observation, reward terms, episode end and the ``info`` buffers. The core
 samples the sea once per physics step by default (``sea_sampling="step"``; ``"stage"`` = exact
 sea at every RK4 stage, 4x the sea work). Only
@@ -29,7 +30,6 @@ from typing import Any
 import numpy as np
 
 from ..constants import DEG, KNOT, G, deg_to_rad, ft_to_m, kn_to_mps
-from ..craft.dynamics import point_lines
 from ..craft.layout import (
     C_THROTTLE,
     D_SENS,
@@ -43,8 +43,8 @@ from ..craft.params import SensorParams, ref70, ref70_canard
 from ..sea.core_view import MODE_TABLE, SeaView
 from ..sea.factory import GENERATORS, make_sea, make_spectrum_from_selectors
 from ..sea.spectra import SPECTRA, WaveSpectrum
-from ..sim.core import PHYSICS_DT, SEA_SAMPLINGS, advance_final, evaluate, held_sampling, runs_serial, sea_bound
-from ..sim.state import CoreState, layout
+from ..sim.core import PHYSICS_DT, SEA_SAMPLINGS, advance_final, evaluate, sea_bound
+from ..sim.state import CoreState
 from ..sim.trim import TrimResult, trim
 from ..validation import check_choice, check_int, check_range
 from . import spaces
@@ -60,11 +60,11 @@ from .step_kernel import (  # noqa: F401  (the thresholds are part of this modul
     N_FLOAT,
     SHAPED_NOISE_HEADING_TOL,
     SHAPED_NOISE_SPEED_TOL,
+    finish_step,
     info_row,
     info_views,
     nonfinite_rows,
     post_step,
-    step_serial,
     step_times,
 )
 
@@ -476,12 +476,6 @@ class Batch:
         self._no_noise = np.zeros((0, N_SENS))
         self._max_steps = 0 if cfg.max_episode_steps is None else int(cfg.max_episode_steps)
         self._last_info = (np.zeros((N_FLOAT, n)), np.zeros((N_FLAG, n), dtype=bool))
-        # a batch the core runs serially (the single env) steps in one kernel call (step_serial)
-        self._serial = runs_serial(n)
-        self._n_diag = layout(self.model).n_diag
-        self._held = held_sampling(cfg.sea_sampling)
-        self._model_tuple = tuple(self.model)
-        self._lines_tuple = tuple(point_lines(self.model))
 
     # ---- helpers -------------------------------------------------------------------------
 
@@ -623,58 +617,36 @@ class Batch:
         cfg = self.cfg
         u = self.command(action)
         u_prev = self.u
+        t0, steps, t1 = step_times(self.steps, cfg.n_substeps, cfg.physics_dt)  # t1 = self.time after this step
+        self.sea.ensure(t0, cfg.dt)
+        # one kernel call: the substeps and the sensors/diagnostics at the new instant
         x = self.x.copy()
         aux = self.aux.copy()
-        posted = None
-        if self._serial:  # one kernel call: times, substeps, end-state diagnostics, finiteness, post-step
-            posted, diag, t1, steps, bad, any_bad = self._step_serial(x, aux, u, u_prev)
-        else:
-            t0, steps, t1 = step_times(self.steps, cfg.n_substeps, cfg.physics_dt)  # t1 = self.time after this step
-            self.sea.ensure(t0, cfg.dt)
-            # one kernel call: the substeps and the sensors/diagnostics at the new instant
-            diag = advance_final(self.model, x, aux, u, self.sea.view, t0, cfg.physics_dt, cfg.n_substeps,
-                                 self.sea.zb, t1, sea_sampling=cfg.sea_sampling)
-            bad, any_bad = nonfinite_rows(x)
+        diag = advance_final(self.model, x, aux, u, self.sea.view, t0, cfg.physics_dt, cfg.n_substeps, self.sea.zb,
+                             t1, sea_sampling=cfg.sea_sampling)
+        # one kernel call: the finiteness check and (all rows finite) the post-step
+        n = self.n
+        bad = np.empty(n, dtype=bool)
+        posted = _post_outputs(n)
+        noise = self._noise(slice(None), steps) if cfg.sensor_noise else self._no_noise
+        any_bad = finish_step(x, bad, diag, aux, u, u_prev, noise, self.h_set, self.v_set, self.theta0, self.psi_ref,
+                              self.sn_speed, steps, t1, self._max_steps, self.sea.table_mode, self.scales, self.limits,
+                              self._wv, self.weight, self._foil_cols, self._foil_count, *posted)
         if any_bad:  # keep the last finite state for these rows; they terminate below
             x[bad] = self.x[bad]
             rows = np.flatnonzero(bad)
             _, diag[rows] = evaluate(self.model, CoreState(x[rows], aux[rows]), u[rows], self.sea.rows_view(rows),
                                      t1[rows], zeta_bound=self.sea.zb[rows])
-            posted = None
         self.x = x
         self.aux = aux
         self.u = u
         self.steps = steps
-        if posted is None:
+        if any_bad:
             posted = self._post(slice(None), diag, x, aux, u, u_prev, t1, bad, False)
         measured, obs, reward, terminated, truncated, fb, bb = posted
         self.measured = measured
         self._last_info = (fb, bb)
         return obs, reward, terminated, truncated
-
-    def _step_serial(self, x, aux, u, u_prev):
-        """The core and post-step of :meth:`step_arrays` in one :func:`step_serial` call (serial batches).
-
-        Returns:
-            (post-step outputs as :meth:`_post`'s, or None if a row went non-finite, diag, t1, steps, bad, any_bad).
-        """
-        cfg = self.cfg
-        n = self.n
-        if self.sea.table_mode:
-            self.sea.ensure(self.time, cfg.dt)
-        diag = np.empty((n, self._n_diag))
-        t1 = np.empty(n)
-        steps = np.empty(n, dtype=np.int64)
-        bad = np.empty(n, dtype=bool)
-        out = _post_outputs(n)
-        noise = self._noise(slice(None), self.steps + 1) if cfg.sensor_noise else self._no_noise
-        any_bad = step_serial(self._model_tuple, tuple(self.sea.view), self._lines_tuple, x, aux, u, u_prev,
-                              self.steps, cfg.n_substeps, cfg.physics_dt, self.sea.zb, self._held,
-                              np.empty((n, x.shape[1])), diag, t1, steps, bad, noise,
-                              self.h_set, self.v_set, self.theta0, self.psi_ref, self.sn_speed, self._max_steps,
-                              self.sea.table_mode, self.scales, self.limits, self._wv, self.weight, self._foil_cols,
-                              self._foil_count, *out)
-        return (None if any_bad else out), diag, t1, steps, bad, any_bad
 
 
 def _post_outputs(m: int) -> tuple:

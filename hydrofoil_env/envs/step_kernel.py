@@ -31,13 +31,12 @@ from ..craft.layout import (
     N_SENS,
     SENSOR_NAMES,
 )
-from ..sim.core import _advance_flat
 from .rewards import REWARD_TERMS, reward_terms_row
 from .spaces import observe_row, wrap_angle
 
 __all__ = ["FLAG_FIELDS", "FLOAT_FIELDS", "MAX_HULL_LOAD", "MAX_KEEL_IMMERSION", "MAX_PITCH", "MAX_ROLL",
-           "MIN_FOIL_DEPTH", "MIN_SPEED_FRACTION", "SHAPED_NOISE_HEADING_TOL", "SHAPED_NOISE_SPEED_TOL", "info_row",
-           "info_views", "nonfinite_rows", "post_step", "step_serial", "step_times"]
+           "MIN_FOIL_DEPTH", "MIN_SPEED_FRACTION", "SHAPED_NOISE_HEADING_TOL", "SHAPED_NOISE_SPEED_TOL", "finish_step",
+           "info_row", "info_views", "nonfinite_rows", "post_step", "step_times"]
 
 # Episode end (crash) thresholds.
 MAX_ROLL = 30.0 * DEG
@@ -207,36 +206,26 @@ def nonfinite_rows(x):
 
 
 @njit(cache=True, nogil=True)
-def step_serial(m, s, ln, x, aux, u, u_prev, steps, n_substeps, physics_dt, zb, held, fin_xdot, diag, t1, s1, bad,
-                noise, h_set, v_set, theta0, psi_ref, sn_speed, max_steps, table_mode, scales, limits, wv, weight,
-                foil_cols, foil_count, measured, obs, reward, terminated, truncated, fb, bb):
-    """One agent step of n craft in one call, for a batch the core runs serially (the single env).
+def finish_step(x, bad, diag, aux, u, u_prev, noise, h_set, v_set, theta0, psi_ref, sn_speed, steps, t, max_steps,
+                table_mode, scales, limits, wv, weight, foil_cols, foil_count, measured, obs, reward, terminated,
+                truncated, fb, bb):
+    """:func:`nonfinite_rows` of the advanced state into ``bad``, then, if every row is finite, :func:`post_step`.
 
-    The same kernels, in the same order, as the step through Python: :func:`step_times`, the core's
-    ``n_substeps`` RK4 steps with the end-state diagnostics (``advance_final``'s kernel call; ``m``,
-    ``s``, ``ln`` are ``tuple(model)``, ``tuple(sea view)``, ``tuple(point_lines(model))``),
-    :func:`nonfinite_rows`, then :func:`post_step`. ``x`` and ``aux`` are advanced in place; ``t1``,
-    ``s1`` (time [s] and step count after the step), ``bad`` and ``diag`` are outputs; ``noise`` is
-    the sensor noise of the new step. The other arguments are :func:`post_step`'s.
+    One call after the core's step instead of two (the arguments are :func:`post_step`'s, ``reset`` False).
+    Non-fast-math code only, so it gives the bits of the two separate calls.
 
     Returns:
         True if a row went non-finite: :func:`post_step` was then not run (the caller restores those
         rows and posts).
     """
-    t0, s_new, t_new = step_times(steps, n_substeps, physics_dt)
-    t1[:] = t_new
-    s1[:] = s_new
-    e = np.empty((x.shape[0], 0, 0))
-    _advance_flat(m, s, ln, x, u, aux, t0, physics_dt, n_substeps, zb, e, e, e, False, held, True, t1, fin_xdot, diag)
     b, any_bad = nonfinite_rows(x)
     bad[:] = b
     if any_bad:
         return True
-    post_step(diag, x, aux, u, u_prev, noise, h_set, v_set, theta0, psi_ref, sn_speed, s1, t1, bad, max_steps,
+    post_step(diag, x, aux, u, u_prev, noise, h_set, v_set, theta0, psi_ref, sn_speed, steps, t, bad, max_steps,
               table_mode, False, scales, limits, wv, weight, foil_cols, foil_count, measured, obs, reward, terminated,
               truncated, fb, bb)
     return False
-
 
 def info_views(fb: np.ndarray, bb: np.ndarray, keys: tuple[str, ...]) -> dict[str, np.ndarray]:
     """The info dict of n craft: (n,) or (n, w) views of the buffers, in ``keys`` order."""

@@ -284,7 +284,7 @@ def components_line_into(amp, omega, kx, ky, phase, t, p0, step, zeta_out, vel_o
     _phasor_pass(kx, ky, omega, phase, k, t, p0[0], p0[1], p0[2], cb, sb, eb)
     _phasor_pass(kx, ky, zero, zero, k, 0.0, step[0], step[1], step[2], cs, ss, es)
     for m in range(n_pts):
-        zs, vn, ve, vd = _line_point(amp, aw, ux, uy, cb, sb, eb, cs, ss, es)
+        zs, vn, ve, vd = _line_point(amp, aw, ux, uy, cb, sb, eb, cs, ss, es, True)
         zeta_out[m] = zs
         vel_out[m, 0] = vn
         vel_out[m, 1] = ve
@@ -292,25 +292,35 @@ def components_line_into(amp, omega, kx, ky, phase, t, p0, step, zeta_out, vel_o
 
 
 @njit(inline="always")
-def _line_point(amp, aw, ux, uy, cb, sb, eb, cs, ss, es):
-    """Sums of one point of a row from the phasors (cb, sb, eb), then advance them by (cs, ss, es)."""
+def _line_point(amp, aw, ux, uy, cb, sb, eb, cs, ss, es, advance):
+    """Sums of one point of a row from the phasors (cb, sb, eb).
+
+    With ``advance`` the phasors are then advanced by (cs, ss, es) to the next point; otherwise the
+    sums are those of the point shifted by the factors (cs, ss, es) and the phasors are unchanged.
+    """
     zs = 0.0
     vn = 0.0
     ve = 0.0
     vd = 0.0
     for j in range(amp.shape[0]):
-        c = cb[j]
-        sn = sb[j]
-        e = eb[j]
+        if advance:
+            c = cb[j]
+            sn = sb[j]
+            e = eb[j]
+        else:
+            c = cb[j] * cs[j] - sb[j] * ss[j]
+            sn = sb[j] * cs[j] + cb[j] * ss[j]
+            e = eb[j] * es[j]
         zs += amp[j] * c
         vel = aw[j] * e
         uh = vel * c
         vn += uh * ux[j]
         ve += uh * uy[j]
         vd -= vel * sn
-        cb[j] = c * cs[j] - sn * ss[j]  # advance to the next point
-        sb[j] = sn * cs[j] + c * ss[j]
-        eb[j] = e * es[j]
+        if advance:
+            cb[j] = c * cs[j] - sn * ss[j]  # advance to the next point
+            sb[j] = sn * cs[j] + c * ss[j]
+            eb[j] = e * es[j]
     return zs, vn, ve, vd
 
 
@@ -443,32 +453,13 @@ def _line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k
     for m in range(n_pts):
         if attach and att[m] >= 0 and p0z + m * sz + dz_att >= 0.0:
             a = att[m]
-            out[a, 0], out[a, 1], out[a, 2], out[a, 3] = _shifted_point(amp_i, pre[0], pre[1], pre[2], cb, sb, eb,
-                                                                        scr[6], scr[7], scr[8])
+            out[a, 0], out[a, 1], out[a, 2], out[a, 3] = _line_point(amp_i, pre[0], pre[1], pre[2], cb, sb, eb,
+                                                                     scr[6], scr[7], scr[8], False)
             out[a, 4] = 1.0
         r = rows[m]
         out[r, 0], out[r, 1], out[r, 2], out[r, 3] = _line_point(amp_i, pre[0], pre[1], pre[2], cb, sb, eb, cs,
-                                                                 ss, es)
+                                                                 ss, es, True)
         out[r, 4] = 1.0
-
-
-@njit(inline="always")
-def _shifted_point(amp, aw, ux, uy, cb, sb, eb, ch, sh, eh):
-    """Sums of the point shifted from the current row point by the factors (ch, sh, eh); phasors unchanged."""
-    zs = 0.0
-    vn = 0.0
-    ve = 0.0
-    vd = 0.0
-    for j in range(amp.shape[0]):
-        c = cb[j] * ch[j] - sb[j] * sh[j]
-        sn = sb[j] * ch[j] + cb[j] * sh[j]
-        vel = aw[j] * (eb[j] * eh[j])
-        zs += amp[j] * c
-        uh = vel * c
-        vn += uh * ux[j]
-        ve += uh * uy[j]
-        vd -= vel * sn
-    return zs, vn, ve, vd
 
 
 @njit(cache=True, nogil=True)
