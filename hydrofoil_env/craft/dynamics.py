@@ -126,8 +126,8 @@ LINE_TOL = 1e-12
 LINE_MIN_POINTS = 3
 """Shortest row evaluated by phasor recurrence (shorter ones are sampled point by point)."""
 
-__all__ = ["LineSet", "derivative", "derivative_inline", "hold_context", "held_point", "line_scratch", "point_lines",
-           "sample_points", "sea_point", "sea_sample"]
+__all__ = ["LineSet", "derivative", "derivative_inline", "hold_context", "held_point", "hull_row_velocities",
+           "line_scratch", "point_lines", "sample_points", "sea_point", "sea_sample"]
 
 
 @njit(cache=True, nogil=True)
@@ -368,21 +368,41 @@ def ned_offset(c, dx, dy, dz):
 
 
 @njit(inline="always")
-def fill_line(sea, i, L, lines, pre, scr, c, buf, dz_att):
+def fill_line(sea, i, L, lines, pre, scr, c, buf, dz_att, zeta_only):
     """Sample the sea at every point of row L (and its attached struts) into ``buf`` (hold layout).
 
     ``c`` is a :func:`held_point` context: the step start (held sea: midpoint time and predicted
     points) or the current state with dt/2 = 0 (sea sampled now at the points). The row's NED start
     and spacing follow from the same affine map as each point's. ``scr[6:9]`` must hold the shift
     factors of ``lines.att_shift`` (:func:`~hydrofoil_env.sea.spectral.shift_phasors`) if the row
-    has attached points; ``dz_att`` is the NED z of that shift [m].
+    has attached points; ``dz_att`` is the NED z of that shift [m]. ``zeta_only``: a row at or above
+    the mean surface gets the elevation only (``buf[., 4] = 2``, see :func:`hull_row_velocities`).
     """
     g = lines.geo
     p0x, p0y, p0z = held_point(c, g[L, 0], g[L, 1], g[L, 2])
     sx, sy, sz = ned_offset(c, g[L, 3], g[L, 4], g[L, 5])
     m = lines.rows[L, 0]
     components_line_row_attached(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, i, c[18], p0x, p0y, p0z, sx, sy, sz,
-                                 pre, c[20], scr, buf, lines.rows[L, 1:1 + m], lines.att[L, 1:1 + m], dz_att)
+                                 pre, c[20], scr, buf, lines.rows[L, 1:1 + m], lines.att[L, 1:1 + m], dz_att,
+                                 zeta_only)
+
+
+@njit(cache=True, nogil=True)
+def hull_row_velocities(sea, i, L, lines, ln, c, buf):
+    """Add the orbital velocities to row L of ``buf`` sampled with the elevation only (``buf[., 4] == 2``).
+
+    The hull stations need them only where the keel is immersed, which is rare: the row is sampled
+    again in full (same context ``c``) and only its velocities are taken, so the elevation (and the
+    contact decision made from it) stays that of the first pass.
+    """
+    tmp = np.zeros((buf.shape[0], 5))
+    fill_line(sea, i, L, lines, ln[0], ln[1], c, tmp, 0.0, False)
+    for a in range(lines.rows[L, 0]):
+        r = lines.rows[L, 1 + a]
+        buf[r, 1] = tmp[r, 1]
+        buf[r, 2] = tmp[r, 2]
+        buf[r, 3] = tmp[r, 3]
+        buf[r, 4] = 1.0
 
 
 @njit(cache=True, nogil=True)
@@ -428,7 +448,7 @@ def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx,
                 a = lines.att_shift
                 dx, dy, dz_att = ned_offset(c, a[0], a[1], a[2])
                 shift_phasors(sea.kx, sea.ky, ln[0], i, dx, dy, dz_att, ln[1])
-            fill_line(sea, i, L, lines, ln[0], ln[1], c, buf, dz_att)
+            fill_line(sea, i, L, lines, ln[0], ln[1], c, buf, dz_att, lines.rows[L, 1] >= ns + nt)  # hull: zeta
             continue
         if calm:
             zeta, vn, ve, vd = 0.0, 0.0, 0.0, 0.0
@@ -698,11 +718,13 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
                 dmax = nz + zeta_bound
             continue
         b = ns + 3 + j
-        zeta, vn, ve, vd = sea_buf[b, 0], sea_buf[b, 1], sea_buf[b, 2], sea_buf[b, 3]
-        d = nz + zeta
+        d = nz + sea_buf[b, 0]
         if d > dmax:
             dmax = d
         if d > 0.0:
+            if sea_buf[b, 4] == 2.0:  # the row was sampled for the elevation only
+                hull_row_velocities(sea, i, lines.line_of[b], lines, ln, ctx if held else ln[3], sea_buf)
+            vn, ve, vd = sea_buf[b, 1], sea_buf[b, 2], sea_buf[b, 3]
             vx = uu + q * rz - (R00 * vn + R10 * ve + R20 * vd)
             vy = vv + rr * rx - p * rz - (R01 * vn + R11 * ve + R21 * vd)
             vz = ww - q * rx - (R02 * vn + R12 * ve + R22 * vd)

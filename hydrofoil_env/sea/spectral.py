@@ -324,6 +324,19 @@ def _line_point(amp, aw, ux, uy, cb, sb, eb, cs, ss, es, advance):
     return zs, vn, ve, vd
 
 
+@njit(inline="always")
+def _line_zeta(amp, cb, sb, cs, ss):
+    """Elevation of one point of a row from the phasors (cb, sb), then advance them by (cs, ss)."""
+    zs = 0.0
+    for j in range(amp.shape[0]):
+        c = cb[j]
+        sn = sb[j]
+        zs += amp[j] * c
+        cb[j] = c * cs[j] - sn * ss[j]
+        sb[j] = sn * cs[j] + c * ss[j]
+    return zs
+
+
 @njit(cache=True, nogil=True)
 def line_constants(amp, omega, kx, ky, i, pre):
     """Per-component constants of row i for :func:`components_line_row`, into ``pre`` (4, N).
@@ -369,12 +382,12 @@ def components_line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, 
         rows: (M,) output rows; M sets the number of points.
     """
     _line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k_max, scr, out, rows, rows, False,
-              0.0)
+              0.0, False)
 
 
 @njit(cache=True, fastmath=_FM_POINT, nogil=True)
 def components_line_row_attached(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k_max, scr, out,
-                                 rows, att, dz_att):
+                                 rows, att, dz_att, zeta_only):
     """:func:`components_line_row` that also samples points attached to the row's points by one fixed shift.
 
     Point m's attached point (output row ``att[m]`` >= 0) lies at p0 + m s + d; its phasor and depth
@@ -385,14 +398,19 @@ def components_line_row_attached(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z,
     (NED z + ``dz_att`` >= 0) and max(k) |dz_att| <= 64; the others are left untouched
     (``out[., 4]`` stays as it was) for the caller to sample directly.
 
+    With ``zeta_only``, a row wholly at or above the mean surface (the hull keel) gets the elevation
+    only (one multiply-add per point and component besides the phasor advance): ``out[., 0]`` is
+    written and ``out[., 4]`` set to 2, the velocities are not written.
+
     Args:
         scr: (9, N) scratch; rows 6-8 hold the shift factors.
         att: (M,) output row of the point attached to row point m, or -1.
         dz_att: NED z of the shift d [m].
+        zeta_only: Elevation only for a row at or above the mean surface.
         (the rest as :func:`components_line_row`)
     """
     _line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k_max, scr, out, rows, att, True,
-              dz_att)
+              dz_att, zeta_only)
 
 
 @njit(cache=True, fastmath=_FM_PHASOR, nogil=True)
@@ -408,8 +426,8 @@ def shift_phasors(kx, ky, pre, i, dx, dy, dz, scr):
 
 @njit(inline="always")
 def _line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k_max, scr, out, rows, att, has_att,
-              dz_att):
-    """The row sampler of :func:`components_line_row` (and its attached points if ``has_att``)."""
+              dz_att, zeta_only):
+    """The row sampler of :func:`components_line_row` (attached points if ``has_att``, see ``zeta_only`` there)."""
     n_pts = rows.shape[0]
     z_last = p0z + (n_pts - 1) * sz
     if p0z >= 0.0 and z_last >= 0.0 and k_max * abs(sz) <= -_EXP_FLOOR:
@@ -440,6 +458,13 @@ def _line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k
         cs[j] = c
         ss[j] = sn
     submerged = not (d0 == 0.0 and dz == 0.0)
+    amp_i = amp[i]
+    if zeta_only and not submerged:
+        for m in range(n_pts):
+            r = rows[m]
+            out[r, 0] = _line_zeta(amp_i, cb, sb, cs, ss)
+            out[r, 4] = 2.0
+        return
     if not submerged:  # a row at or above the mean surface (hull): exp(-k * 0) = 1 exactly
         for j in range(amp.shape[1]):
             eb[j] = 1.0
@@ -448,7 +473,6 @@ def _line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k
         for j in range(amp.shape[1]):
             eb[j] = _exp_small(-k[j] * d0)
             es[j] = _exp_small(-k[j] * dz)
-    amp_i = amp[i]
     attach = has_att and submerged and k_max * abs(dz_att) <= -_EXP_FLOOR
     for m in range(n_pts):
         if attach and att[m] >= 0 and p0z + m * sz + dz_att >= 0.0:

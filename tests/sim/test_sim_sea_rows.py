@@ -85,7 +85,7 @@ def test_attached_points_equal_direct_points(z0, d_att):
     out = np.zeros((9, 5))
     t = 133.7
     components_line_row_attached(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, 0, t, *p0, *step, pre, k_max, scr,
-                                 out, rows, att, d[2])
+                                 out, rows, att, d[2], False)
     scale = np.array([np.abs(sea.amp).sum()] + 3 * [np.abs(sea.amp * sea.omega).sum()])
     sampled = 0
     for m, a in enumerate(att):
@@ -124,6 +124,29 @@ def test_line_row_equals_direct_points(z0, dz):
         assert out[r, 4] == 1.0
         assert np.all(np.abs(out[r, :4] - ref) <= 1e-12 * scale)
     assert np.all(out[[4, 6], :] == 0.0)  # rows not listed are untouched
+
+
+@pytest.mark.parametrize("z0, dz", [(-2.0, 0.1), (1.5, 0.05)], ids=["above", "below"])
+def test_zeta_only_row_above_the_surface(z0, dz):
+    """``zeta_only``: a row above the mean surface gets the elevation only (flag 2), others full sums."""
+    sea = _sea(6)
+    n_comp = sea.amp.shape[1]
+    pre = np.empty((4, n_comp))
+    k_max = line_constants(sea.amp, sea.omega, sea.kx, sea.ky, 0, pre)
+    rows = np.arange(6, dtype=np.int64)
+    out = np.full((6, 5), 7.0)
+    p0 = np.array([-208.9, 3.3, z0])
+    step = np.array([-2.27, 0.0, dz])
+    components_line_row_attached(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, 0, 41.2, *p0, *step, pre, k_max,
+                                 np.empty((9, n_comp)), out, rows, np.full(6, -1, dtype=np.int64), 0.0, True)
+    scale = np.abs(sea.amp).sum()
+    for m in rows:
+        ref = components_point_fast_row(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, 0, 41.2, *(p0 + m * step))
+        assert abs(out[m, 0] - ref[0]) <= 1e-12 * scale
+        if z0 < 0.0:
+            assert out[m, 4] == 2.0 and np.all(out[m, 1:4] == 7.0)  # velocities not written
+        else:
+            assert out[m, 4] == 1.0 and np.allclose(out[m, 1:4], ref[1:], rtol=0, atol=1e-12 * scale)
 
 
 def test_core_rows_equal_point_by_point_derivative(model, trimmed):
