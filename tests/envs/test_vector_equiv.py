@@ -52,6 +52,25 @@ def test_make_vec_column_equals_single_env(kwargs):
     assert n_autoreset >= n  # every column went through at least one autoreset
 
 
+def test_threaded_batch_column_equals_single_env():
+    """n >= 16: the core runs the batch in one thread per core (a separately compiled entry); same bits."""
+    n, cols = 16, (0, 7, 15)
+    venv = make_vec(n, control="residual")
+    singles = {k: make(control="residual") for k in cols}
+    venv.reset(seed=SEED)
+    for k, env in singles.items():
+        env.reset(seed=SEED + k)
+    rng = np.random.default_rng(9)
+    for _ in range(40):
+        a = rng.uniform(-0.2, 0.2, (n, 4)).astype(np.float32)
+        obs, rew, term, trunc, _ = venv.step(a)
+        assert not (term.any() or trunc.any())
+        for k, env in singles.items():
+            o, r, _, _, _ = env.step(a[k])
+            assert np.array_equal(obs[k], o) and rew[k] == r
+            assert np.array_equal(venv.batch.x[k], env.unwrapped.batch.x[0])
+
+
 def test_sub_envs_are_independent():
     n = 4
     a_env = make_vec(n)
