@@ -580,7 +580,7 @@ class Batch:
         cfg = self.cfg
         if self._acs is None:
             u = self.u.copy()
-            u[:, :4] = spaces.action_to_surfaces(action, self.limits)
+            spaces.action_to_surfaces(action, self.limits, out=u[:, :4])
             return u
         setpoint = np.stack([self.h_set, np.zeros(self.n), self.v_set], axis=1)
         u, self.acs_state = self._acs[1](self.acs_p, self.acs_state, self.measured, setpoint, cfg.dt)

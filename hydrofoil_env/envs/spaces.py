@@ -141,9 +141,10 @@ def _clip_to_box(a):
     return out, -1
 
 
-def action_to_surfaces(action: np.ndarray, limits: np.ndarray, scale: float = 1.0) -> np.ndarray:
-    """(n, 4) surface commands [rad] = ``scale * action * limits``."""
-    return action * (scale * limits)
+def action_to_surfaces(action: np.ndarray, limits: np.ndarray, scale: float = 1.0,
+                       out: np.ndarray | None = None) -> np.ndarray:
+    """(n, 4) surface commands [rad] = ``action * (scale * limits)`` (into ``out`` if given)."""
+    return np.multiply(action, limits if scale == 1.0 else scale * limits, out=out)  # 1.0 * limits == limits
 
 
 @njit(inline="always")

@@ -55,6 +55,7 @@ from ..craft.layout import (
     A_STRUT_VENT,
     A_STRUT_VENT_COUNT,
     I_DELTA,
+    n_diag,
 )
 from ..craft.model import (
     P_REWET_A,
@@ -454,7 +455,7 @@ def advance_final(model: CraftModel, x: np.ndarray, aux: np.ndarray, u: np.ndarr
     """
     n = x.shape[0]
     fin_xdot = np.empty((n, x.shape[1]))
-    fin_diag = np.empty((n, layout(model).n_diag))
+    fin_diag = np.empty((n, n_diag(model.strip.shape[0])))  # (layout() costs ~0.5 us per call)
     e = np.empty((n, 0, 0))
     held = held_sampling(sea_sampling)
     _run(model, sea, x, u, aux, t, float(dt), int(n_steps), zeta_bound, e, e, e, False, None, held, True, t_final,
