@@ -13,7 +13,7 @@ Every strip quarter-chord point, strut and immersed hull station gets its own se
 submergence under the instantaneous surface ``h = z_NED + zeta`` and the velocity through the
 water ``v + w x r - R^T v_orbital``. Hull stations are only sampled when they could touch the
 water (``z_keel_NED + zeta_bound > 0``). With ``held`` (the core's ``sea_sampling="step"``) the sea
-of each point is taken from a once-per-step sample (:func:`sea_or_held`) instead; the point
+of each point is taken from a once-per-step sample (:func:`sample_points`) instead; the point
 positions, depths and velocities are still this state's.
 """
 
@@ -26,7 +26,7 @@ import numpy as np
 from numba import njit
 
 from ..sea.core_view import MODE_COMPONENTS, sea_at
-from ..sea.spectral import components_line_row, line_constants
+from ..sea.spectral import components_line_row_attached, line_constants, shift_phasors
 from ..sea.spectral import components_point_fast_row as _fast_row
 from .actuators import servo_rate
 from .foils import froude_ratio, strip_coefficients, strip_force
@@ -126,8 +126,8 @@ LINE_TOL = 1e-12
 LINE_MIN_POINTS = 3
 """Shortest row evaluated by phasor recurrence (shorter ones are sampled point by point)."""
 
-__all__ = ["LineSet", "derivative", "derivative_inline", "hold_context", "held_point", "line_scratch", "point_lines",
-           "sea_or_held", "sea_point", "sea_sample"]
+__all__ = ["LineSet", "derivative", "derivative_inline", "hold_context", "held_point", "hull_row_velocities",
+           "line_scratch", "point_lines", "sample_points", "sea_point", "sea_sample"]
 
 
 @njit(cache=True, nogil=True)
@@ -197,32 +197,6 @@ def sea_sample(s, i, t, x, y, z, dx_b, dy_b):
 
 
 @njit(inline="always")
-def sea_or_held(s, i, t, nx, ny, nz, rx, ry, rz, held, hold, j, ctx):
-    """The sea at point j: sampled now at (nx, ny, nz, t), or, if ``held``, the once-per-step sample.
-
-    Held mode (``sea_sampling="step"``): row j of ``hold`` (zeta, v_n, v_e, v_d, filled) is
-    sampled on first use in the step at the midpoint time ``ctx[18]`` and the position
-    :func:`held_point` predicted from the step-start state, and reused by the later stages.
-    """
-    if held and hold[j, 4] != 0.0:
-        return hold[j, 0], hold[j, 1], hold[j, 2], hold[j, 3]
-    if held:
-        sx, sy, sz = held_point(ctx, rx, ry, rz)
-        ts = ctx[18]
-    else:
-        sx, sy, sz = nx, ny, nz
-        ts = t
-    zeta, vn, ve, vd = sea_sample(s, i, ts, sx, sy, sz, rx, ry)
-    if held:
-        hold[j, 0] = zeta
-        hold[j, 1] = vn
-        hold[j, 2] = ve
-        hold[j, 3] = vd
-        hold[j, 4] = 1.0
-    return zeta, vn, ve, vd
-
-
-@njit(inline="always")
 def held_point(ctx, rx, ry, rz):
     """NED point predicted at the step midpoint for body offset r: p0 + R0 (r + dt/2 (v0 + w0 x r)).
 
@@ -268,11 +242,17 @@ class LineSet(NamedTuple):
     Point indices are those of the held-sea array: strips 0..NS-1, struts NS..NS+2, hull stations
     NS+3.. . ``line_of[j]``: row of point j or -1; ``rows[L, 0]``: point count M of row L, then its
     M point indices in order; ``geo[L]``: body offset of the first point and the spacing [m].
+    Struts whose sample point is a strip-row point shifted by the one body offset ``att_shift`` [m]
+    (straight up or down the strut) are attached to that row point: ``att[L, 0]``: number of
+    attached points of row L, ``att[L, 1 + m]``: the point attached to its m-th point or -1
+    (:func:`~hydrofoil_env.sea.spectral.components_line_row_attached`).
     """
 
     line_of: np.ndarray  # (P,) int64
     rows: np.ndarray  # (L, 1 + max M) int64
     geo: np.ndarray  # (L, 6) float [m]
+    att: np.ndarray  # (L, 1 + max M) int64
+    att_shift: np.ndarray  # (3,) float [m]
 
 
 def _runs(ids: list[int], r: np.ndarray, fixed: tuple[int, int], along: int, out: list) -> None:
@@ -299,19 +279,20 @@ def _runs(ids: list[int], r: np.ndarray, fixed: tuple[int, int], along: int, out
                 a += 1
 
 
-_LINE_CACHE: dict[tuple[int, int], tuple[np.ndarray, np.ndarray, LineSet]] = {}
+_LINE_CACHE: dict[tuple[int, int, int], tuple[np.ndarray, np.ndarray, np.ndarray, LineSet]] = {}
 
 
 def point_lines(model) -> LineSet:
     """The :class:`LineSet` of a craft model (cached per model arrays).
 
     Foil strips sharing (x, z) and hull stations sharing z (all at y = 0), sorted along the row;
-    runs of at least ``LINE_MIN_POINTS`` points equally spaced to ``LINE_TOL``.
+    runs of at least ``LINE_MIN_POINTS`` points equally spaced to ``LINE_TOL``; struts above or
+    below a strip-row point attached to it (:func:`_attach_struts`).
     """
-    key = (id(model.strip), id(model.hull))
+    key = (id(model.strip), id(model.hull), id(model.strut))
     hit = _LINE_CACHE.get(key)
-    if hit is not None and hit[0] is model.strip and hit[1] is model.hull:
-        return hit[2]
+    if hit is not None and hit[0] is model.strip and hit[1] is model.hull and hit[2] is model.strut:
+        return hit[3]
     ns = model.strip.shape[0]
     n_pts = ns + 3 + model.hull.shape[0]
     r = np.zeros((n_pts, 3))
@@ -330,59 +311,170 @@ def point_lines(model) -> LineSet:
         line_of[run] = L
         geo[L, :3] = r0
         geo[L, 3:] = d
-    out = LineSet(line_of, rows, geo)
-    _LINE_CACHE[key] = (model.strip, model.hull, out)
+    att = np.full(rows.shape, -1, dtype=np.int64)
+    att[:, 0] = 0
+    shift = _attach_struts(model, rows, line_of, att)
+    out = LineSet(line_of, rows, geo, att, shift)
+    _LINE_CACHE[key] = (model.strip, model.hull, model.strut, out)
     return out
+
+
+def _attach_struts(model, rows: np.ndarray, line_of: np.ndarray, att: np.ndarray) -> np.ndarray:
+    """Attach each strut whose (x, y) is a strip-row point's, at one common z offset, to that point (in ``att``).
+
+    Returns:
+        The common body offset of the attached strut points from their row points [m] (zeros if none).
+    """
+    ns = model.strip.shape[0]
+    shift = None
+    for s in range(model.strut.shape[0]):
+        sx, sy, sz = model.strut[s, T_X], model.strut[s, T_Y], model.strut[s, T_ZSAMPLE]
+        for k in range(ns):
+            L = line_of[k]
+            if L < 0 or abs(model.strip[k, S_X] - sx) > LINE_TOL or abs(model.strip[k, S_Y] - sy) > LINE_TOL:
+                continue
+            dz = float(sz - model.strip[k, S_Z])
+            if shift is None:
+                shift = dz
+            if dz == shift:
+                m = int(np.flatnonzero(rows[L, 1:1 + rows[L, 0]] == k)[0])
+                att[L, 1 + m] = ns + s
+                att[L, 0] += 1
+            break
+    return np.array([0.0, 0.0, 0.0 if shift is None else shift])
 
 
 @njit(cache=True, nogil=True)
 def line_scratch(sea, i, n_pts):
-    """Per-craft scratch of the row sampler: (pre (4, N), k_max in cnow[20], scr (6, N), pbuf (P, 5), cnow (21,))."""
+    """Per-craft scratch of the row sampler: (pre (4, N), k_max in cnow[20], scr (9, N), pbuf (P, 5), cnow (21,))."""
     n_comp = sea.amp.shape[1]
     pre = np.empty((4, n_comp))
     cnow = np.zeros(21)
     if sea.mode == MODE_COMPONENTS and n_comp >= _FAST_ROW_MIN:
         cnow[20] = line_constants(sea.amp, sea.omega, sea.kx, sea.ky, i, pre)
-    return pre, np.empty((6, n_comp)), np.zeros((n_pts, 5)), cnow
+    return pre, np.empty((9, n_comp)), np.zeros((n_pts, 5)), cnow
 
 
 @njit(inline="always")
-def fill_line(sea, i, L, lines, pre, scr, c, buf):
-    """Sample the sea at every point of row L into ``buf`` (rows of :func:`sea_or_held`'s hold layout).
-
-    ``c`` is a :func:`held_point` context: the step start (held sea: midpoint time and predicted
-    points) or the current state with dt/2 = 0 (sea sampled now at the points). The row's NED start
-    and spacing follow from the same affine map as each point's.
-    """
-    g = lines.geo
-    r0x, r0y, r0z = g[L, 0], g[L, 1], g[L, 2]
-    dx, dy, dz = g[L, 3], g[L, 4], g[L, 5]
-    p0x, p0y, p0z = held_point(c, r0x, r0y, r0z)
+def ned_offset(c, dx, dy, dz):
+    """NED image of the body offset (dx, dy, dz) [m] under the affine map of :func:`held_point`."""
     hd = c[19]
     bx = dx + hd * (c[16] * dz - c[17] * dy)
     by = dy + hd * (c[17] * dx - c[15] * dz)
     bz = dz + hd * (c[15] * dy - c[16] * dx)
-    sx = c[0] * bx + c[1] * by + c[2] * bz
-    sy = c[3] * bx + c[4] * by + c[5] * bz
-    sz = c[6] * bx + c[7] * by + c[8] * bz
-    m = lines.rows[L, 0]
-    components_line_row(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, i, c[18], p0x, p0y, p0z, sx, sy, sz, pre,
-                        c[20], scr, buf, lines.rows[L, 1:1 + m])
+    return (c[0] * bx + c[1] * by + c[2] * bz,
+            c[3] * bx + c[4] * by + c[5] * bz,
+            c[6] * bx + c[7] * by + c[8] * bz)
 
 
 @njit(inline="always")
-def sea_at_point(sea, i, t, nx, ny, nz, rx, ry, rz, held, hold, j, ctx, lines, ln, use_line):
-    """The sea at point j: from its row if ``use_line`` and j lies on one, else :func:`sea_or_held`.
+def fill_line(sea, i, L, lines, pre, scr, c, buf, dz_att, zeta_only):
+    """Sample the sea at every point of row L (and its attached struts) into ``buf`` (hold layout).
 
-    A row is sampled (:func:`fill_line`) at the first use of one of its points in an evaluation
-    (sea sampled now) or in a step (held sea).
+    ``c`` is a :func:`held_point` context: the step start (held sea: midpoint time and predicted
+    points) or the current state with dt/2 = 0 (sea sampled now at the points). The row's NED start
+    and spacing follow from the same affine map as each point's. ``scr[6:9]`` must hold the shift
+    factors of ``lines.att_shift`` (:func:`~hydrofoil_env.sea.spectral.shift_phasors`) if the row
+    has attached points; ``dz_att`` is the NED z of that shift [m]. ``zeta_only``: a row at or above
+    the mean surface gets the elevation only (``buf[., 4] = 2``, see :func:`hull_row_velocities`).
     """
-    if use_line and lines.line_of[j] >= 0:
-        buf = hold if held else ln[2]
-        if buf[j, 4] == 0.0:
-            fill_line(sea, i, lines.line_of[j], lines, ln[0], ln[1], ctx if held else ln[3], buf)
-        return buf[j, 0], buf[j, 1], buf[j, 2], buf[j, 3]
-    return sea_or_held(sea, i, t, nx, ny, nz, rx, ry, rz, held, hold, j, ctx)
+    g = lines.geo
+    p0x, p0y, p0z = held_point(c, g[L, 0], g[L, 1], g[L, 2])
+    sx, sy, sz = ned_offset(c, g[L, 3], g[L, 4], g[L, 5])
+    m = lines.rows[L, 0]
+    components_line_row_attached(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, i, c[18], p0x, p0y, p0z, sx, sy, sz,
+                                 pre, c[20], scr, buf, lines.rows[L, 1:1 + m], lines.att[L, 1:1 + m], dz_att,
+                                 zeta_only)
+
+
+@njit(cache=True, nogil=True)
+def hull_row_velocities(sea, i, L, lines, ln, c, buf):
+    """Add the orbital velocities to row L of ``buf`` sampled with the elevation only (``buf[., 4] == 2``).
+
+    The hull stations need them only where the keel is immersed, which is rare: the row is sampled
+    again in full (same context ``c``) and only its velocities are taken, so the elevation (and the
+    contact decision made from it) stays that of the first pass.
+    """
+    tmp = np.zeros((buf.shape[0], 5))
+    fill_line(sea, i, L, lines, ln[0], ln[1], c, tmp, 0.0, False)
+    for a in range(lines.rows[L, 0]):
+        r = lines.rows[L, 1 + a]
+        buf[r, 1] = tmp[r, 1]
+        buf[r, 2] = tmp[r, 2]
+        buf[r, 3] = tmp[r, 3]
+        buf[r, 4] = 1.0
+
+
+@njit(cache=True, nogil=True)
+def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx, lines, ln, use_lines):
+    """Sample the sea of every point this evaluation reads, into ``hold`` (held) or ``ln[2]`` (now).
+
+    One call per derivative evaluation, before the strip, strut and hull loops, which then only read
+    rows (zeta, v_n, v_e, v_d, filled) of that buffer. Keeping the per-point work out of inlined
+    helpers that take the sea view matters: numba reference-counts every array of a tuple bound to
+    an inlined function's argument, which cost ~70 % of a calm-water evaluation. ``ln[3]`` holds the
+    current state's :func:`held_point` context (R, p, dt/2 = 0, time). Points: strips, struts (at
+    ``T_ZSAMPLE``) and the hull stations that could touch the water (``z_keel + zeta_bound >= 0``,
+    every one if ``full``). Held mode samples a point once per step (flag ``hold[j, 4]``) at the
+    step midpoint and its :func:`held_point` prediction; otherwise at the current time and point
+    ``p + R r``. Points on a row (``use_lines``) are sampled with their row (:func:`fill_line`).
+    """
+    buf = hold if held else ln[2]
+    cn = ln[3]
+    line_of = lines.line_of
+    amp = sea.amp
+    fast = sea.mode == MODE_COMPONENTS and amp.shape[1] >= _FAST_ROW_MIN
+    calm = sea.mode == MODE_COMPONENTS and amp.shape[1] == 0
+    ns = strip.shape[0]
+    nt = strut.shape[0]
+    shifted = False
+    dz_att = 0.0
+    for j in range(ns + nt + hull.shape[0]):
+        if buf[j, 4] != 0.0:
+            continue
+        if j < ns:
+            rx, ry, rz = strip[j, S_X], strip[j, S_Y], strip[j, S_Z]
+        elif j < ns + nt:
+            rx, ry, rz = strut[j - ns, T_X], strut[j - ns, T_Y], strut[j - ns, T_ZSAMPLE]
+        else:
+            rx, ry, rz = hull[j - ns - nt, H_X], 0.0, hull[j - ns - nt, H_Z]
+            if cn[11] + cn[6] * rx + cn[8] * rz + zeta_bound < 0.0 and not full:
+                continue
+        if use_lines and line_of[j] >= 0:
+            L = line_of[j]
+            c = ctx if held else cn
+            if lines.att[L, 0] > 0 and not shifted:  # the shift factors of the attached struts, once per call
+                shifted = True
+                a = lines.att_shift
+                dx, dy, dz_att = ned_offset(c, a[0], a[1], a[2])
+                shift_phasors(sea.kx, sea.ky, ln[0], i, dx, dy, dz_att, ln[1])
+            fill_line(sea, i, L, lines, ln[0], ln[1], c, buf, dz_att, lines.rows[L, 1] >= ns + nt)  # hull: zeta
+            continue
+        if calm:
+            zeta, vn, ve, vd = 0.0, 0.0, 0.0, 0.0
+        else:
+            if held:
+                sx, sy, sz = held_point(ctx, rx, ry, rz)
+                ts = ctx[18]
+            elif j < ns + nt:
+                sx = cn[9] + cn[0] * rx + cn[1] * ry + cn[2] * rz
+                sy = cn[10] + cn[3] * rx + cn[4] * ry + cn[5] * rz
+                sz = cn[11] + cn[6] * rx + cn[7] * ry + cn[8] * rz
+                ts = cn[18]
+            else:  # the hull stations' own expression (y = 0 dropped), as before
+                sx = cn[9] + cn[0] * rx + cn[2] * rz
+                sy = cn[10] + cn[3] * rx + cn[5] * rz
+                sz = cn[11] + cn[6] * rx + cn[8] * rz
+                ts = cn[18]
+            if fast:
+                zeta, vn, ve, vd = _fast_row(amp, sea.omega, sea.kx, sea.ky, sea.phase, i, ts, sx, sy, sz)
+            else:
+                zeta, vn, ve, vd = sea_sample(sea, i, ts, sx, sy, sz, rx, ry)
+        buf[j, 0] = zeta
+        buf[j, 1] = vn
+        buf[j, 2] = ve
+        buf[j, 3] = vd
+        buf[j, 4] = 1.0
 
 
 @njit(cache=True, nogil=True)
@@ -415,7 +507,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
             strut wetted depth, maximum keel immersion.
         diag: (ND,) output diagnostics (only written if ``full``).
         full: Also evaluate the diagnostics, sensors and every hull station.
-        held: Use the once-per-step sea of ``hold`` (see :func:`sea_or_held`) instead of sampling
+        held: Use the once-per-step sea of ``hold`` (see :func:`sample_points`) instead of sampling
             the sea at (t, this state's points); the bow sensor (``full`` only) is always sampled.
         hold: (NS + 3 + NH, 5) held sea per strip, strut, hull station (only used if ``held``).
         ctx: (20,) step-start context of :func:`held_point` (only used if ``held``).
@@ -459,17 +551,31 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
     R20 = -st
     R21 = ct * sf
     R22 = ct * cf
-    if use_lines and not held:  # the rows are sampled now, at this state's points
-        cn = ln[3]
-        cn[0], cn[1], cn[2], cn[3], cn[4], cn[5], cn[6], cn[7], cn[8] = R00, R01, R02, R10, R11, R12, R20, R21, R22
-        cn[9], cn[10], cn[11] = px, py, pz
-        for a in range(12, 18):
-            cn[a] = 0.0
-        cn[18] = t
-        cn[19] = 0.0
-        pb = ln[2]
-        for a in range(pb.shape[0]):
-            pb[a, 4] = 0.0
+    # the current state's point context (sampling now, and the hull stations' reach), then the sea
+    cn = ln[3]
+    cn[0], cn[1], cn[2], cn[3], cn[4], cn[5], cn[6], cn[7], cn[8] = R00, R01, R02, R10, R11, R12, R20, R21, R22
+    cn[9], cn[10], cn[11] = px, py, pz
+    for a in range(12, 18):
+        cn[a] = 0.0
+    cn[18] = t
+    cn[19] = 0.0
+    if held:
+        sea_buf = hold
+    else:
+        sea_buf = ln[2]
+        for a in range(sea_buf.shape[0]):
+            sea_buf[a, 4] = 0.0
+    need = True
+    if held and hold[0, 4] != 0.0:  # strips and struts sampled this step: is a reachable hull station missing?
+        need = False
+        nt = strut.shape[0]
+        for j in range(hull.shape[0]):
+            if hold[ns + nt + j, 4] == 0.0 and not (pz + R20 * hull[j, H_X] + R22 * hull[j, H_Z] + zeta_bound < 0.0
+                                                    and not full):
+                need = True
+                break
+    if need:  # (a call binds ~25 arrays, each reference-counted: skip it when there is nothing to sample)
+        sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx, lines, ln, use_lines)
 
     X = 0.0
     Y = 0.0
@@ -496,10 +602,8 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         rx = strip[k, S_X]
         ry = strip[k, S_Y]
         rz = strip[k, S_Z]
-        nx = px + R00 * rx + R01 * ry + R02 * rz
-        ny = py + R10 * rx + R11 * ry + R12 * rz
         nz = pz + R20 * rx + R21 * ry + R22 * rz
-        zeta, vn, ve, vd = sea_at_point(sea, i, t, nx, ny, nz, rx, ry, rz, held, hold, k, ctx, lines, ln, use_lines)
+        zeta, vn, ve, vd = sea_buf[k, 0], sea_buf[k, 1], sea_buf[k, 2], sea_buf[k, 3]
         h = nz + zeta
         vx = uu + q * rz - rr * ry - (R00 * vn + R10 * ve + R20 * vd)
         vz = ww + p * ry - q * rx - (R02 * vn + R12 * ve + R22 * vd)
@@ -558,11 +662,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
     for s in range(strut.shape[0]):
         rx = strut[s, T_X]
         ry = strut[s, T_Y]
-        rz = strut[s, T_ZSAMPLE]
-        nx = px + R00 * rx + R01 * ry + R02 * rz
-        ny = py + R10 * rx + R11 * ry + R12 * rz
-        nz = pz + R20 * rx + R21 * ry + R22 * rz
-        zeta, vn, ve, vd = sea_or_held(sea, i, t, nx, ny, nz, rx, ry, rz, held, hold, ns + s, ctx)
+        zeta, vn, ve, vd = sea_buf[ns + s, 0], sea_buf[ns + s, 1], sea_buf[ns + s, 2], sea_buf[ns + s, 3]
         ztip = strut[s, T_ZTIP]
         length = ztip - strut[s, T_ZROOT]
         hw = pz + R20 * rx + R21 * ry + R22 * ztip + zeta
@@ -617,14 +717,14 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
             if nz + zeta_bound > dmax:
                 dmax = nz + zeta_bound
             continue
-        nx = px + R00 * rx + R02 * rz
-        ny = py + R10 * rx + R12 * rz
-        zeta, vn, ve, vd = sea_at_point(sea, i, t, nx, ny, nz, rx, 0.0, rz, held, hold, ns + 3 + j, ctx, lines, ln,
-                                        use_lines)
-        d = nz + zeta
+        b = ns + 3 + j
+        d = nz + sea_buf[b, 0]
         if d > dmax:
             dmax = d
         if d > 0.0:
+            if sea_buf[b, 4] == 2.0:  # the row was sampled for the elevation only
+                hull_row_velocities(sea, i, lines.line_of[b], lines, ln, ctx if held else ln[3], sea_buf)
+            vn, ve, vd = sea_buf[b, 1], sea_buf[b, 2], sea_buf[b, 3]
             vx = uu + q * rz - (R00 * vn + R10 * ve + R20 * vd)
             vy = vv + rr * rx - p * rz - (R01 * vn + R11 * ve + R21 * vd)
             vz = ww - q * rx - (R02 * vn + R12 * ve + R22 * vd)
@@ -743,7 +843,7 @@ def derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full):
     """
     n_pts = model.strip.shape[0] + 3 + model.hull.shape[0]
     e = np.zeros((1, 1), dtype=np.int64)
-    lines = LineSet(np.full(n_pts, -1, dtype=np.int64), e, np.zeros((1, 6)))
+    lines = LineSet(np.full(n_pts, -1, dtype=np.int64), e, np.zeros((1, 6)), e.copy(), np.zeros(3))
     _derivative_compiled(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full, False,
                          np.zeros((n_pts, 5)), np.zeros(20), lines, line_scratch(sea, i, n_pts), False)
 

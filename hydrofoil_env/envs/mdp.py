@@ -6,7 +6,8 @@ state of n craft with ``reset_rows`` and ``step``). Per agent step, whatever n i
 fixed number of calls: the ACS law (residual mode), one core call of ``n_substeps`` RK4 steps
 that also returns the sensors and diagnostics at the new instant
 (:func:`~hydrofoil_env.sim.core.advance_final`; equal to :func:`~hydrofoil_env.sim.core.evaluate`
-there), and one fused kernel (:func:`~hydrofoil_env.envs.step_kernel.post_step`) for the
+there), and one fused kernel (:func:`~hydrofoil_env.envs.step_kernel.finish_step`: finiteness, then
+:func:`~hydrofoil_env.envs.step_kernel.post_step`) for the
 measured sensors, observation, reward terms, episode end and the ``info`` buffers. The core
 samples the sea once per physics step by default (``sea_sampling="step"``; ``"stage"`` = exact
 sea at every RK4 stage, 4x the sea work). Only
@@ -59,6 +60,7 @@ from .step_kernel import (  # noqa: F401  (the thresholds are part of this modul
     N_FLOAT,
     SHAPED_NOISE_HEADING_TOL,
     SHAPED_NOISE_SPEED_TOL,
+    finish_step,
     info_row,
     info_views,
     nonfinite_rows,
@@ -514,27 +516,21 @@ class Batch:
                         wave_height=ep.wave_height, wave_length=ep.wave_length, dt=cfg.physics_dt, n=1,
                         n_components=cfg.n_components)
 
-    def _noise(self, rows: np.ndarray | slice) -> np.ndarray:
-        """(m, 11) additive sensor noise of the rows at their current step, or (0, 11) without noise."""
+    def _noise(self, rows: np.ndarray | slice, steps: np.ndarray | None = None) -> np.ndarray:
+        """(m, 11) additive sensor noise of the rows at their current step (or ``steps``), or (0, 11) without noise."""
         if not self.cfg.sensor_noise:
             return self._no_noise
-        return counter_normal(self.noise_key[rows], self.steps[rows], N_SENS) * self.noise_rms
+        at = self.steps[rows] if steps is None else steps
+        return counter_normal(self.noise_key[rows], at, N_SENS) * self.noise_rms
 
     def _post(self, rows, diag, x, aux, u, u_prev, t, bad, reset):
         """Run :func:`~hydrofoil_env.envs.step_kernel.post_step` on the given rows (all: ``slice(None)``)."""
-        m = diag.shape[0]
-        measured = np.empty((m, N_SENS))
-        obs = np.empty((m, spaces.N_OBS), dtype=np.float32)
-        reward = np.zeros(m)
-        terminated = np.zeros(m, dtype=bool)
-        truncated = np.zeros(m, dtype=bool)
-        fb = np.empty((N_FLOAT, m))
-        bb = np.empty((N_FLAG, m), dtype=bool)
+        measured, obs, reward, terminated, truncated, fb, bb = out = _post_outputs(diag.shape[0])
         post_step(diag, x, aux, u, u_prev, self._noise(rows), self.h_set[rows], self.v_set[rows], self.theta0[rows],
                   self.psi_ref[rows], self.sn_speed[rows], self.steps[rows], t, bad, self._max_steps,
                   self.sea.table_mode, reset, self.scales, self.limits, self._wv, self.weight, self._foil_cols,
                   self._foil_count, measured, obs, reward, terminated, truncated, fb, bb)
-        return measured, obs, reward, terminated, truncated, fb, bb
+        return out
 
     # ---- reset ---------------------------------------------------------------------------
 
@@ -584,7 +580,7 @@ class Batch:
         cfg = self.cfg
         if self._acs is None:
             u = self.u.copy()
-            u[:, :4] = spaces.action_to_surfaces(action, self.limits)
+            spaces.action_to_surfaces(action, self.limits, out=u[:, :4])
             return u
         setpoint = np.stack([self.h_set, np.zeros(self.n), self.v_set], axis=1)
         u, self.acs_state = self._acs[1](self.acs_p, self.acs_state, self.measured, setpoint, cfg.dt)
@@ -628,7 +624,14 @@ class Batch:
         aux = self.aux.copy()
         diag = advance_final(self.model, x, aux, u, self.sea.view, t0, cfg.physics_dt, cfg.n_substeps, self.sea.zb,
                              t1, sea_sampling=cfg.sea_sampling)
-        bad, any_bad = nonfinite_rows(x)
+        # one kernel call: the finiteness check and (all rows finite) the post-step
+        n = self.n
+        bad = np.empty(n, dtype=bool)
+        posted = _post_outputs(n)
+        noise = self._noise(slice(None), steps) if cfg.sensor_noise else self._no_noise
+        any_bad = finish_step(x, bad, diag, aux, u, u_prev, noise, self.h_set, self.v_set, self.theta0, self.psi_ref,
+                              self.sn_speed, steps, t1, self._max_steps, self.sea.table_mode, self.scales, self.limits,
+                              self._wv, self.weight, self._foil_cols, self._foil_count, *posted)
         if any_bad:  # keep the last finite state for these rows; they terminate below
             x[bad] = self.x[bad]
             rows = np.flatnonzero(bad)
@@ -638,8 +641,15 @@ class Batch:
         self.aux = aux
         self.u = u
         self.steps = steps
-        measured, obs, reward, terminated, truncated, fb, bb = self._post(slice(None), diag, x, aux, u, u_prev, t1,
-                                                                          bad, False)
+        if any_bad:
+            posted = self._post(slice(None), diag, x, aux, u, u_prev, t1, bad, False)
+        measured, obs, reward, terminated, truncated, fb, bb = posted
         self.measured = measured
         self._last_info = (fb, bb)
         return obs, reward, terminated, truncated
+
+
+def _post_outputs(m: int) -> tuple:
+    """Fresh output arrays of :func:`~hydrofoil_env.envs.step_kernel.post_step` for m craft."""
+    return (np.empty((m, N_SENS)), np.empty((m, spaces.N_OBS), dtype=np.float32), np.zeros(m), np.zeros(m, dtype=bool),
+            np.zeros(m, dtype=bool), np.empty((N_FLOAT, m)), np.empty((N_FLAG, m), dtype=bool))

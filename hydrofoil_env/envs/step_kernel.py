@@ -35,8 +35,8 @@ from .rewards import REWARD_TERMS, reward_terms_row
 from .spaces import observe_row, wrap_angle
 
 __all__ = ["FLAG_FIELDS", "FLOAT_FIELDS", "MAX_HULL_LOAD", "MAX_KEEL_IMMERSION", "MAX_PITCH", "MAX_ROLL",
-           "MIN_FOIL_DEPTH", "MIN_SPEED_FRACTION", "SHAPED_NOISE_HEADING_TOL", "SHAPED_NOISE_SPEED_TOL", "info_row",
-           "info_views", "nonfinite_rows", "post_step", "step_times"]
+           "MIN_FOIL_DEPTH", "MIN_SPEED_FRACTION", "SHAPED_NOISE_HEADING_TOL", "SHAPED_NOISE_SPEED_TOL", "finish_step",
+           "info_row", "info_views", "nonfinite_rows", "post_step", "step_times"]
 
 # Episode end (crash) thresholds.
 MAX_ROLL = 30.0 * DEG
@@ -204,6 +204,28 @@ def nonfinite_rows(x):
                 break
     return bad, found
 
+
+@njit(cache=True, nogil=True)
+def finish_step(x, bad, diag, aux, u, u_prev, noise, h_set, v_set, theta0, psi_ref, sn_speed, steps, t, max_steps,
+                table_mode, scales, limits, wv, weight, foil_cols, foil_count, measured, obs, reward, terminated,
+                truncated, fb, bb):
+    """:func:`nonfinite_rows` of the advanced state into ``bad``, then, if every row is finite, :func:`post_step`.
+
+    One call after the core's step instead of two (the arguments are :func:`post_step`'s, ``reset`` False).
+    Non-fast-math code only, so it gives the bits of the two separate calls.
+
+    Returns:
+        True if a row went non-finite: :func:`post_step` was then not run (the caller restores those
+        rows and posts).
+    """
+    b, any_bad = nonfinite_rows(x)
+    bad[:] = b
+    if any_bad:
+        return True
+    post_step(diag, x, aux, u, u_prev, noise, h_set, v_set, theta0, psi_ref, sn_speed, steps, t, bad, max_steps,
+              table_mode, False, scales, limits, wv, weight, foil_cols, foil_count, measured, obs, reward, terminated,
+              truncated, fb, bb)
+    return False
 
 def info_views(fb: np.ndarray, bb: np.ndarray, keys: tuple[str, ...]) -> dict[str, np.ndarray]:
     """The info dict of n craft: (n,) or (n, w) views of the buffers, in ``keys`` order."""
