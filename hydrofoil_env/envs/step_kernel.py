@@ -227,6 +227,7 @@ def finish_step(x, bad, diag, aux, u, u_prev, noise, h_set, v_set, theta0, psi_r
               truncated, fb, bb)
     return False
 
+
 def info_views(fb: np.ndarray, bb: np.ndarray, keys: tuple[str, ...]) -> dict[str, np.ndarray]:
     """The info dict of n craft: (n,) or (n, w) views of the buffers, in ``keys`` order."""
     out: dict[str, np.ndarray] = {}

@@ -73,8 +73,7 @@ from .state import CoreState, layout, validate_command, validate_state
 
 _CPUS = os.cpu_count() or 1  # os.cpu_count() costs ~6 us per call
 
-__all__ = ["PHYSICS_DT", "SEA_SAMPLINGS", "advance", "advance_final", "evaluate", "held_sampling", "runs_serial",
-           "sea_bound", "step"]
+__all__ = ["PHYSICS_DT", "SEA_SAMPLINGS", "advance", "advance_final", "evaluate", "sea_bound", "step"]
 
 PHYSICS_DT = 0.025
 """The default physics (RK4) step [s] of ``simulate``, the environment and ``hydrofoil-eval``.
@@ -269,7 +268,7 @@ def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, r
         t_fin = tt
         fin_xdot = fin_diag = np.empty((n, 0))
     lines = point_lines(model)
-    if runs_serial(n, parallel):
+    if _runs_serial(n, parallel):
         _advance_flat(tuple(model), tuple(sea), tuple(lines), x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux,
                       rec_diag, record, held, final, t_fin, fin_xdot, fin_diag)
         return
@@ -287,7 +286,7 @@ def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, r
         f.result()
 
 
-def runs_serial(n: int, parallel: bool | None = None) -> bool:
+def _runs_serial(n: int, parallel: bool | None = None) -> bool:
     """Whether the core runs n craft in the calling thread (``parallel`` as :func:`advance`; default n < 16)."""
     if parallel is None:
         parallel = n >= 16
@@ -361,7 +360,7 @@ holds it for the four stages while the body kinematics stay exact per stage (sub
 z_point(stage) + zeta_held): 4x fewer sea samples, forcing error O(dt^2)."""
 
 
-def held_sampling(sea_sampling: str) -> bool:
+def _held(sea_sampling: str) -> bool:
     """True for ``sea_sampling="step"`` (held sea), False for ``"stage"``; ValueError otherwise."""
     if sea_sampling == "stage":
         return False
@@ -400,7 +399,7 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
         ``final_diag`` the end-state diagnostics are appended: ``(state, diag)`` or
         ``(state, records, diag)``.
     """
-    held = held_sampling(sea_sampling)
+    held = _held(sea_sampling)
     if validate:
         state = validate_state(model, state)
         n = state.x.shape[0]
@@ -457,7 +456,7 @@ def advance_final(model: CraftModel, x: np.ndarray, aux: np.ndarray, u: np.ndarr
     fin_xdot = np.empty((n, x.shape[1]))
     fin_diag = np.empty((n, n_diag(model.strip.shape[0])))  # (layout() costs ~0.5 us per call)
     e = np.empty((n, 0, 0))
-    held = held_sampling(sea_sampling)
+    held = _held(sea_sampling)
     _run(model, sea, x, u, aux, t, float(dt), int(n_steps), zeta_bound, e, e, e, False, None, held, True, t_final,
          fin_xdot, fin_diag)
     return fin_diag
