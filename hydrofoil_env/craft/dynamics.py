@@ -197,6 +197,15 @@ def sea_sample(s, i, t, x, y, z, dx_b, dy_b):
 
 
 @njit(inline="always")
+def hull_out_of_reach(z_station, zeta_bound, full):
+    """A hull station at NED depth ``z_station`` [m] that no crest can reach: skipped unless ``full``.
+
+    The one rule of the sea sampler and the force loop, so a skipped station is never read.
+    """
+    return z_station + zeta_bound < 0.0 and not full
+
+
+@njit(inline="always")
 def held_point(ctx, rx, ry, rz):
     """NED point predicted at the step midpoint for body offset r: p0 + R0 (r + dt/2 (v0 + w0 x r)).
 
@@ -438,7 +447,7 @@ def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx,
             rx, ry, rz = strut[j - ns, T_X], strut[j - ns, T_Y], strut[j - ns, T_ZSAMPLE]
         else:
             rx, ry, rz = hull[j - ns - nt, H_X], 0.0, hull[j - ns - nt, H_Z]
-            if cn[11] + cn[6] * rx + cn[8] * rz + zeta_bound < 0.0 and not full:
+            if hull_out_of_reach(cn[11] + cn[6] * rx + cn[8] * rz, zeta_bound, full):
                 continue
         if use_lines and line_of[j] >= 0:
             L = line_of[j]
@@ -570,8 +579,8 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         need = False
         nt = strut.shape[0]
         for j in range(hull.shape[0]):
-            if hold[ns + nt + j, 4] == 0.0 and not (pz + R20 * hull[j, H_X] + R22 * hull[j, H_Z] + zeta_bound < 0.0
-                                                    and not full):
+            if hold[ns + nt + j, 4] == 0.0 and not hull_out_of_reach(pz + R20 * hull[j, H_X] + R22 * hull[j, H_Z],
+                                                                     zeta_bound, full):
                 need = True
                 break
     if need:  # (a call binds ~25 arrays, each reference-counted: skip it when there is nothing to sample)
@@ -713,7 +722,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         rx = hull[j, H_X]
         rz = hull[j, H_Z]
         nz = pz + R20 * rx + R22 * rz
-        if nz + zeta_bound < 0.0 and not full:
+        if hull_out_of_reach(nz, zeta_bound, full):
             if nz + zeta_bound > dmax:
                 dmax = nz + zeta_bound
             continue
