@@ -450,7 +450,6 @@ class Batch:
             self._foil_cols[k, :cols.size] = cols
         self._foil_count = np.array([c.size for c in self._foil_strips], dtype=np.int64)
         self._trims: dict[float, tuple[TrimResult, float]] = {}
-        self._fits: dict[tuple, Any] = {}
         self._acs = None
         if cfg.control == "residual":
             from ..control.acs import acs_command, acs_params, acs_reset
@@ -500,18 +499,7 @@ class Batch:
 
     def _make_sea(self, ep: Episode, rng: np.random.Generator) -> Any:
         cfg = self.cfg
-        if cfg.sea == "shaped_noise" and ep.spectrum is not None and ep.spectrum.hs > 0.0:
-            from ..sea.shaped_noise import ShapedNoiseSea
-
-            s = ep.spectrum
-            key = (s.kind, s.hs, s.tp, s.gamma, repr(s.wind_speed), ep.speed, ep.heading)
-            fit = self._fits.get(key)
-            sea = ShapedNoiseSea(s, speed=ep.speed, heading=ep.heading, rng=rng, dt=cfg.physics_dt, fit=fit)
-            if fit is None:
-                if len(self._fits) >= 16:
-                    self._fits.pop(next(iter(self._fits)))
-                self._fits[key] = sea.fit
-            return sea
+        # a shaped-noise sea reuses its filters: fit_shaped_noise memoises per process
         return make_sea(cfg.sea, rng=rng, speed=ep.speed, heading=ep.heading, spectrum=ep.spectrum,
                         wave_height=ep.wave_height, wave_length=ep.wave_length, dt=cfg.physics_dt, n=1,
                         n_components=cfg.n_components)

@@ -612,8 +612,7 @@ def fit_shaped_noise(
     depth = check_range("depth", depth, 0.0, 50.0, unit="m")
     if n_pole_pairs is not None:
         n_pole_pairs = check_int("n_pole_pairs", n_pole_pairs, 2, 8)
-    key = (spectrum.kind, spectrum.hs, spectrum.tp, spectrum.gamma, repr(spectrum.wind_speed), speed, heading, depth,
-           n_pole_pairs)
+    key = (*spectrum.key, speed, heading, depth, n_pole_pairs)
     hit = _FITS.get(key)
     if hit is None:
         hit = _fit_auto(spectrum, speed, heading, depth, n_pole_pairs)

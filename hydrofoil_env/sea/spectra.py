@@ -98,6 +98,11 @@ class WaveSpectrum:
                                  f"(Hs {hs_wind:g} m); give one of them")
 
     @property
+    def key(self) -> tuple:
+        """Hashable identity for caches: (kind, hs, tp, gamma, repr(wind_speed)); NaN winds compare equal."""
+        return (self.kind, self.hs, self.tp, self.gamma, repr(self.wind_speed))
+
+    @property
     def omega_peak(self) -> float:
         """Peak frequency 2 pi / tp [rad/s]."""
         return 2.0 * math.pi / self.tp

@@ -676,8 +676,7 @@ class SpectralSea:
         Cached (read-only) per spectrum, energy, binning and count: ~2 ms per realisation otherwise,
         which dominated an env reset.
         """
-        s = self.spectrum
-        key = (s.kind, s.hs, s.tp, s.gamma, repr(s.wind_speed), self.energy, self.binning, n_comp)
+        key = (*self.spectrum.key, self.energy, self.binning, n_comp)
         edges = _EDGE_CACHE.get(key)
         if edges is None:
             if len(_EDGE_CACHE) >= 64:

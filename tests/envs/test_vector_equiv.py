@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from envhelpers import make, make_vec, share_fits
+from envhelpers import make, make_vec
 from gymnasium.utils.env_checker import data_equivalence
 
 from hydrofoil_env.envs.rewards import REWARD_TERMS
@@ -106,7 +106,6 @@ def test_sb3_adapter_same_step_reset_equals_single_env():
     n = 2
     kwargs = dict(sea="spectral", max_episode_steps=12)
     venv = HydrofoilSB3VecEnv(n, **kwargs)
-    share_fits(venv)
     venv.seed(SEED)
     obs = venv.reset()
     singles = [make(**kwargs) for _ in range(n)]
