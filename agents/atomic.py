@@ -35,6 +35,14 @@ def _umask() -> int:
     return mask
 
 
+def read_json(path: str, default: Any = None) -> Any:
+    """The JSON document at ``path``, or ``default`` when there is no such file (the file is closed)."""
+    if not os.path.exists(path):
+        return default
+    with open(path, encoding="utf-8") as f:
+        return json.load(f)
+
+
 def write_json_atomic(path: str, obj: Any) -> None:
     """Atomically write ``obj`` as indented JSON."""
     write_bytes_atomic(path, (json.dumps(obj, indent=2, sort_keys=False) + "\n").encode())

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import json
 import os
 from typing import Any
 
 import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
-from .atomic import save_model_atomic, save_replay_buffer_atomic, write_json_atomic
+from .atomic import read_json, save_model_atomic, save_replay_buffer_atomic, write_json_atomic
 
 __all__ = ["AtomicCheckpoint", "HeldOutEval", "run_eval_episodes"]
 
@@ -150,8 +149,4 @@ class HeldOutEval(BaseCallback):
 
 def load_history(run_dir: str) -> list[dict[str, Any]]:
     """The evaluation history of a run (empty when none)."""
-    path = os.path.join(run_dir, EVALUATIONS)
-    if not os.path.exists(path):
-        return []
-    with open(path, encoding="utf-8") as f:
-        return json.load(f)
+    return read_json(os.path.join(run_dir, EVALUATIONS), [])

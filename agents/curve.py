@@ -7,11 +7,13 @@ from __future__ import annotations
 
 import csv
 import glob
-import json
 import os
 import sys
 
 import numpy as np
+
+from .atomic import read_json
+from .callbacks import load_history
 
 __all__ = ["load_monitor", "plot_training_curve"]
 
@@ -29,11 +31,9 @@ def load_monitor(run_dir: str) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _title(run_dir: str) -> str:
-    path = os.path.join(run_dir, "config.json")
-    if not os.path.exists(path):
+    c = read_json(os.path.join(run_dir, "config.json"))
+    if c is None:
         return f"training curve: {os.path.basename(os.path.abspath(run_dir))}"
-    with open(path, encoding="utf-8") as f:
-        c = json.load(f)
     ss = c.get("randomize_sea_states")
     sea = f"SS {ss[0]}-{ss[1]} random" if ss else f"SS {c.get('sea_state')}"
     return f"{c['algo'].upper()} {c['control']}, {sea}, {c['n_envs']} envs, seed {c['seed']}"
@@ -48,10 +48,8 @@ def plot_training_curve(run_dir: str, out: str | None = None) -> str:
 
     out = out or os.path.join(run_dir, "training_curve.png")
     steps, rets = load_monitor(run_dir)
-    hist_path = os.path.join(run_dir, "evaluations.json")
-    hist = json.load(open(hist_path, encoding="utf-8")) if os.path.exists(hist_path) else []
-    ref_path = os.path.join(run_dir, "eval_acs_reference.json")
-    ref = json.load(open(ref_path, encoding="utf-8")) if os.path.exists(ref_path) else None
+    hist = load_history(run_dir)
+    ref = read_json(os.path.join(run_dir, "eval_acs_reference.json"))
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7.5, 6.5), sharex=True)
     if rets.size:
         ax1.plot(steps, rets, ".", ms=2, alpha=0.3, color="0.5", label="training episodes")

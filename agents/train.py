@@ -305,6 +305,9 @@ def _train_sb3(config: dict[str, Any], run_dir: str, *, resume: bool, progress_b
     if evaluator is not None:
         state["best_mean_reward"] = evaluator.best
     write_json_atomic(state_path, state)
+    venv.close()  # VecMonitor's episode CSV: left open it is closed, with a ResourceWarning, whenever GC runs
+    if evaluator is not None:
+        eval_env.close()
     try:
         plot_training_curve(run_dir)
     except Exception as exc:  # noqa: BLE001 - a plotting failure must not lose the run

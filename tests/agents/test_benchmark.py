@@ -32,7 +32,7 @@ def bench(model_path, tmp_path_factory):
             "--duration-s", "20", "--warmup-s", "5", "--json", str(d / "b.json"), "--markdown", str(d / "b.md"),
             "--plot", str(d / "b.png"), "--no-progress"]
     assert benchmark.main(argv) == 0
-    return d, json.load(open(d / "b.json"))
+    return d, json.loads((d / "b.json").read_text())
 
 
 def test_json_schema_and_rows_from_runs(bench):
@@ -58,7 +58,7 @@ def test_json_schema_and_rows_from_runs(bench):
     # trim held in sea state 3 head seas is rougher than the ACS (measured 1.7x): the benchmark resolves controllers
     assert by[("none", 0.0)]["rms_accel_steering_mps2_mean"] > 1.3 * by[("acs", 0.0)]["rms_accel_steering_mps2_mean"]
     assert out["meta"]["seeds"] == seeds.benchmark_seeds(2)
-    md = open(d / "b.md").read()
+    md = (d / "b.md").read_text()
     assert md.startswith("| SS | heading [deg] |") and md.count("\n") == 4
     assert os.path.getsize(d / "b.png") > 5000
 

@@ -2,6 +2,7 @@
 
 import json
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -43,12 +44,12 @@ def test_same_seed_gives_identical_parameters_and_returns(run_a, tmp_path):
     assert pa.keys() == pb.keys()
     for k in pa:
         np.testing.assert_array_equal(pa[k], pb[k], err_msg=k)
-    ea = json.load(open(os.path.join(run_a, "evaluations.json")))
-    eb = json.load(open(os.path.join(run_b, "evaluations.json")))
+    ea = json.loads(Path(run_a, "evaluations.json").read_text())
+    eb = json.loads(Path(run_b, "evaluations.json").read_text())
     assert [e["mean_reward"] for e in ea] == [e["mean_reward"] for e in eb]
     assert [e["timesteps"] for e in ea] == [128, 256]
-    ma = open(os.path.join(run_a, "monitor", "segment00.monitor.csv")).read().splitlines()[2:]
-    mb = open(os.path.join(run_b, "monitor", "segment00.monitor.csv")).read().splitlines()[2:]
+    ma = Path(run_a, "monitor", "segment00.monitor.csv").read_text().splitlines()[2:]
+    mb = Path(run_b, "monitor", "segment00.monitor.csv").read_text().splitlines()[2:]
     assert [r.split(",")[:2] for r in ma] == [r.split(",")[:2] for r in mb] and len(ma) >= 4
 
 
@@ -60,7 +61,7 @@ def test_other_seed_gives_other_parameters(run_a, tmp_path):
 
 
 def test_run_directory_records_config_seeds_versions(run_a):
-    cfg = json.load(open(os.path.join(run_a, "config.json")))
+    cfg = json.loads(Path(run_a, "config.json").read_text())
     assert cfg["algo"] == "ppo" and cfg["control"] == "residual" and cfg["seed"] == 3
     assert cfg["hyperparams"]["n_steps"] == 64 and cfg["max_episode_steps"] == 60
     assert cfg["seeds"]["train"] == [3000, 3001] and cfg["seeds"]["eval"] == [seeds.EVAL_BASE + 3000,
@@ -85,14 +86,14 @@ def test_resume_continues_step_count(tmp_path):
     run = _train(tmp_path / "run", timesteps=128)
     assert PPO.load(os.path.join(run, "checkpoint.zip"), device="cpu").num_timesteps == 128
     assert main(["--resume", str(run), "--timesteps", "384", "--no-progress-bar"]) == 0
-    state = json.load(open(os.path.join(run, "run_state.json")))
+    state = json.loads(Path(run, "run_state.json").read_text())
     assert state["num_timesteps"] == 384
     assert [(s["start_timesteps"], s["end_timesteps"]) for s in state["segments"]] == [(0, 128), (128, 384)]
     assert PPO.load(os.path.join(run, "checkpoint.zip"), device="cpu").num_timesteps == 384
-    hist = json.load(open(os.path.join(run, "evaluations.json")))
+    hist = json.loads(Path(run, "evaluations.json").read_text())
     assert [h["timesteps"] for h in hist] == [128, 256, 384]
     assert os.path.isfile(os.path.join(run, "monitor", "segment01.monitor.csv"))
-    assert json.load(open(os.path.join(run, "config.json")))["timesteps"] == 384
+    assert json.loads(Path(run, "config.json").read_text())["timesteps"] == 384
 
 
 @pytest.mark.parametrize("algo", ["sac", "td3"])
@@ -103,7 +104,7 @@ def test_off_policy_runs_and_resumes_with_replay_buffer(tmp_path, algo):
     assert main(["--algo", algo, "--timesteps", "96", "--seed", "1", "--out", str(out), *common]) == 0
     assert os.path.isfile(out / "replay_buffer.pkl")
     assert main(["--resume", str(out), "--timesteps", "160", "--no-progress-bar"]) == 0
-    assert json.load(open(out / "run_state.json"))["num_timesteps"] == 160
+    assert json.loads((out / "run_state.json").read_text())["num_timesteps"] == 160
 
 
 def test_yaml_files_build_every_algorithm():
@@ -187,12 +188,12 @@ def test_sigterm_stops_with_a_checkpoint_and_resume_finishes(tmp_path):
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
-    state = json.load(open(out / "run_state.json"))
+    state = json.loads((out / "run_state.json").read_text())
     done = state["num_timesteps"]
     assert 128 <= done < 1_000_000 and state["segments"][0]["interrupted"]
     assert PPO.load(out / "checkpoint.zip", device="cpu").num_timesteps == done
     assert main(["--resume", str(out), "--timesteps", str(done + 128), "--no-progress-bar"]) == 0
-    assert json.load(open(out / "run_state.json"))["num_timesteps"] == done + 128
+    assert json.loads((out / "run_state.json").read_text())["num_timesteps"] == done + 128
 
 
 def test_atomic_write_replaces_whole_file_with_normal_permissions(tmp_path):
