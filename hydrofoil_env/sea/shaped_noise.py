@@ -1012,15 +1012,7 @@ class ShapedNoiseSea:
         st.table = np.ascontiguousarray(table[:, j_keep - st.j0 :])
         st.j0 = j_keep
         st.t_prev = max(st.t_prev, t_end)
-        n = self.n
-        one = np.ones(n)
-        k_c = 0.0 if self.fit is None else self.fit.k_c
-        empty = np.zeros((n, 0))
-        return SeaView(
-            MODE_TABLE, empty, empty, empty, empty, empty, st.table,
-            one * (st.j0 - self.n_hist) * dt, dt, one * self.delay0, one * self.cdx, one * self.cdy,
-            one * math.cos(self.chi), one * math.sin(self.chi), one * k_c, one * self.depth,
-        )
+        return self._table_view(st.table, (st.j0 - self.n_hist) * dt)
 
     def regular_view(self, f_e_hz: np.ndarray, amplitude: np.ndarray, duration: float) -> SeaView:
         """Regular waves as this sea's model represents them: one craft (row) per encounter frequency.
@@ -1052,13 +1044,18 @@ class ShapedNoiseSea:
         t = (np.arange(int(math.ceil(duration / dt)) + self.n_hist + 3) - self.n_hist) * dt
         phasor = np.exp(1j * np.outer(w, t))  # (F, L)
         table = np.ascontiguousarray(np.real(a[:, None, None] * ratio.T[:, None, :] * phasor[:, :, None]))
-        n = f.size
+        return self._table_view(table, t[0])
+
+    def _table_view(self, table: np.ndarray, t0: float) -> SeaView:
+        """Mode-1 view of a (rows, L, 3) lead-point table from time ``t0`` [s], with this sea's eq 16 geometry."""
+        n = table.shape[0]
         one = np.ones(n)
         empty = np.zeros((n, 0))
+        k_c = 0.0 if self.fit is None else self.fit.k_c
         return SeaView(
-            MODE_TABLE, empty, empty, empty, empty, empty, table, one * t[0], dt, one * self.delay0,
-            one * self.cdx, one * self.cdy, one * math.cos(self.chi), one * math.sin(self.chi),
-            one * self.fit.k_c, one * self.depth,
+            MODE_TABLE, empty, empty, empty, empty, empty, table, one * t0, self.dt, one * self.delay0,
+            one * self.cdx, one * self.cdy, one * math.cos(self.chi), one * math.sin(self.chi), one * k_c,
+            one * self.depth,
         )
 
     def check_motion(
