@@ -84,24 +84,22 @@ def vector_steps_per_s(n_envs: int, seconds: float, seed: int) -> tuple[float, f
 
 
 def core_only_steps_per_s(n_envs: int, seconds: float, seed: int) -> float:
-    """Craft-steps/s of the bare core path of one agent step, same sea: the env's single call
-    (advance 5 RK4 steps with the env's sea_sampling and final_diag)."""
+    """Craft-steps/s of the bare core call of one agent step, same sea: the env's own ``advance_final``
+    (``n_substeps`` RK4 steps with the env's sea_sampling, and the end-state diagnostics)."""
     from hydrofoil_env.envs.hydrofoil_vector import HydrofoilVectorEnv
-    from hydrofoil_env.sim.core import advance
-    from hydrofoil_env.sim.state import CoreState
+    from hydrofoil_env.sim.core import advance_final
 
     venv = HydrofoilVectorEnv(n_envs)
     venv.reset(seed=seed)
     b = venv.batch
     cfg = b.cfg
-    st = CoreState(b.x, b.aux)
-    u = b.u
+    x, aux, u = b.x.copy(), b.aux.copy(), b.u.copy()
     k = 0
     t0 = time.perf_counter()
     while True:
         t = np.full(n_envs, k * cfg.dt)
-        st, _ = advance(b.model, st, u, b.sea.view, t, cfg.physics_dt, cfg.n_substeps, zeta_bound=b.sea.zb,
-                        validate=False, sea_sampling=cfg.sea_sampling, final_diag=True, t_final=t + cfg.dt)
+        advance_final(b.model, x, aux, u, b.sea.view, t, cfg.physics_dt, cfg.n_substeps, b.sea.zb, t + cfg.dt,
+                      sea_sampling=cfg.sea_sampling)
         k += 1
         if k >= 2 and time.perf_counter() - t0 >= seconds:
             break
@@ -173,7 +171,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'Pendulum-v1 steps/s':<40} {res['pendulum_steps_per_s']:>14.1f}")
     print(f"{'single / Pendulum':<40} {res['single_vs_pendulum']:>14.4f} {'>= 0.25':>16}")
     print(f"{'  same per CPU second of this process':<40} {res['single_vs_pendulum_cpu']:>14.4f}")
-    print(f"{'  core alone (one advance), n = 1':<40} {res['core_only_n1_steps_per_s']:>14.1f}")
+    print(f"{'  core alone (advance_final), n = 1':<40} {res['core_only_n1_steps_per_s']:>14.1f}")
     for row in res["vector"]:
         tgt = ">= 100000" if row["n"] == 4096 else ""
         print(f"{'vector env-steps/s, N = ' + str(row['n']):<40} {row['env_steps_per_s']:>14.1f} {tgt:>16}")
