@@ -54,10 +54,12 @@ CASES = {
 }
 
 
-def fly(model, case: dict, seeds: list[int], duration: float, dt: float, sampling: str, dw: float = 0.0) -> dict:
+def fly(model, case: dict, seeds: list[int], duration: float, dt: float, sampling: str, dw: float = 0.0,
+        n_components: int = 200) -> dict:
     """One batched ACS flight (one craft per seed); series on the 20 Hz grid after the warm-up.
 
-    ``dw`` [m/s] perturbs the initial heave velocity (the chaos floor of the comparison).
+    ``dw`` [m/s] perturbs the initial heave velocity (the chaos floor of the comparison);
+    ``n_components``: components of each spectral sea.
     """
     tr = trim(model, speed=kn_to_mps(40.0))
     x0 = tr.state.x.copy()
@@ -68,7 +70,7 @@ def fly(model, case: dict, seeds: list[int], duration: float, dt: float, samplin
     spec = resolve_spectrum("neumann", sea_state=case["sea_state"])
     n = len(seeds)
     parts = [SpectralSea(spec, heading=case["heading_deg"] * DEG, rng=np.random.default_rng(s), n=1,
-                         n_components=200).core_view() for s in seeds]
+                         n_components=n_components).core_view() for s in seeds]
     view = type(parts[0])(*(np.concatenate([getattr(p, f) for p in parts]) if isinstance(parts[0][k], np.ndarray)
                             else parts[0][k] for k, f in enumerate(parts[0]._fields)))
     p = acs_params(model)
@@ -121,23 +123,27 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
     ap.add_argument("--dts", type=float, nargs="+", default=[0.01, 0.0125, 0.025, 0.05])
     ap.add_argument("--cases", nargs="+", default=list(CASES), choices=list(CASES))
+    ap.add_argument("--samplings", nargs="+", default=["step"], choices=["step", "call"],
+                    help="held sea samplings to run at each dt (call: one sample per 20 Hz control step)")
     args = ap.parse_args(argv)
     model = build_model(ref70())
     res: dict = {"duration_s": args.duration, "seeds": args.seeds, "reference_dt_s": REF_DT,
-                 "reference_sea_sampling": "stage", "sea_sampling": "step", "control_dt_s": CONTROL_DT,
+                 "reference_sea_sampling": "stage", "sea_samplings": args.samplings, "control_dt_s": CONTROL_DT,
                  "warmup_s": WARMUP, "cases": {}}
-    hdr = f"{'case':<15} {'dt':>7} {'rms az':>8} {'d az%':>7} {'d pitch%':>8} {'d h%':>7} {'d roll%':>7} " \
+    hdr = f"{'case':<15} {'dt':>10} {'rms az':>8} {'d az%':>7} {'d pitch%':>8} {'d h%':>7} {'d roll%':>7} " \
           f"{'az diff%':>8} {'hull':>10} {'cpu s':>6}"
     print(hdr)
     for name in args.cases:
         ref = fly(model, CASES[name], args.seeds, args.duration, REF_DT, "stage")
         rows = {"reference": compare(ref, ref),
                 "ref+1e-6": compare(fly(model, CASES[name], args.seeds, args.duration, REF_DT, "stage", 1e-6), ref)}
-        for dt in args.dts:
-            rows[f"{dt:g}"] = compare(fly(model, CASES[name], args.seeds, args.duration, dt, "step"), ref)
+        for sampling in args.samplings:
+            for dt in args.dts:
+                label = f"{dt:g}" if sampling == "step" else f"{dt:g} {sampling}"
+                rows[label] = compare(fly(model, CASES[name], args.seeds, args.duration, dt, sampling), ref)
         res["cases"][name] = rows
         for label, r in rows.items():
-            print(f"{name:<15} {label:>7} {r['rms_az_mps2']:8.4f} {r['rms_az_change_pct']:7.3f} "
+            print(f"{name:<15} {label:>10} {r['rms_az_mps2']:8.4f} {r['rms_az_change_pct']:7.3f} "
                   f"{r['rms_pitch_change_pct']:8.3f} {r['rms_height_change_pct']:7.3f} "
                   f"{r['rms_roll_change_pct']:7.3f} {r['az_diff_pct']:8.3f} {str(r['hull_contact_events']):>10} "
                   f"{r['cpu_s']:6.2f}", flush=True)

@@ -24,7 +24,7 @@ class HydrofoilEnv(gym.Env):
     under the instantaneous surface, depth factor, ventilation/broaching with hysteresis; struts
     give side force and ventilate; the hull only touches the water in a crash. Servos are first-order
     lags with rate and position limits. The sea is one of four generators (default: an earth-frame
-    spectral sea of 200 components, valid through turns and speed changes).
+    spectral sea of 100 components, valid through turns and speed changes).
 
     A fully submerged craft has no height stiffness and is laterally unstable: something must fly
     it. With ``control="direct"`` the agent commands the four surfaces itself; with
@@ -137,19 +137,24 @@ class HydrofoilEnv(gym.Env):
     | ``acs_tuning``        | str            | "default"  | residual: ACS gains ("default" or "paper")     |
     | ``agent_hz``          | float          | 20.0       | agent rate [Hz]; must divide 1 / physics_dt    |
     | ``physics_dt``        | float          | 0.025      | RK4 step [s] (``sim.PHYSICS_DT``)              |
-    | ``sea_sampling``      | str            | "step"     | sea once per RK4 step ("step") or per stage ("stage") |
+    | ``sea_sampling``      | str            | "call"     | sea per agent step ("call"), RK4 step, stage   |
     | ``sensor_noise``      | bool           | False      | seeded sensor noise (``SENSOR_NOISE_RMS``)     |
     | ``craft``             | str            | "ref70"    | "ref70" or "ref70_canard"                      |
     | ``reward_weights``    | dict           | None       | overrides of ``RewardWeights`` fields          |
-    | ``n_components``      | int            | 200        | spectral sea: components per realisation       |
+    | ``n_components``      | int            | 100        | spectral sea: components per realisation       |
     | ``max_episode_steps`` | int or None    | None       | unwrapped env's own truncation (make: 1000)    |
     | ``render_mode``       | str or None    | None       | "rgb_array" or "human"                         |
 
-    ``sea_sampling="step"`` samples the sea once per RK4 step (midpoint time, point positions
-    predicted from the step start) and holds it over the four stages: 4x fewer sea evaluations, a
-    2nd-order forcing error (upper sea state 4, 40 kn, ACS: 0.07 % of the RMS steering-station
-    acceleration); ``"stage"`` samples it at every stage (exact, 4th-order RK4). The sensors are
-    always evaluated with the sea at the agent-step instant.
+    ``sea_sampling="call"`` samples the sea once per agent step (midpoint time, point positions
+    predicted from the step start) and holds it over its RK4 steps and their stages; ``"step"`` once
+    per RK4 step; ``"stage"`` at every stage (exact, 4th-order RK4). Both held forms have a
+    2nd-order forcing error; against the exact sea (upper sea state 4, 40 kn, ACS) the RMS
+    steering-station acceleration is +1.1 % with ``"call"`` and +0.3 % with ``"step"``. 100
+    components give the RMS and third-octave spectrum of 400 within the seed-to-seed noise
+    (``ENV_COMPONENTS``); extreme crests are a little rarer than with 200. The defaults are the fast
+    training settings; ``hydrofoil-eval`` evaluates with 200 components and ``"step"``
+    (``n_components=200, sea_sampling="step"`` makes the env match it). The sensors are always
+    evaluated with the sea at the agent-step instant.
 
     The shaped-noise sea (paper eqs 11-16) is valid on a straight course at constant speed only.
     Sensor noise rms (estimates): bow height 2.5 cm, gyros 0.1 deg, rate gyros 0.05 deg/s,
@@ -205,7 +210,7 @@ class HydrofoilEnv(gym.Env):
         self._ready = True
         if self.render_mode == "human":
             self.render()
-        return obs[0], {k: v[0] for k, v in info.items()}
+        return obs[0], {k: v[0].item() if v.ndim == 1 else v[0] for k, v in info.items()}  # as step: Python scalars
 
     def step(self, action: Any):
         """One agent step (``dt`` seconds)."""

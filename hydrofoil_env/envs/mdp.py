@@ -9,8 +9,9 @@ that also returns the sensors and diagnostics at the new instant
 there), and one fused kernel (:func:`~hydrofoil_env.envs.step_kernel.finish_step`: finiteness, then
 :func:`~hydrofoil_env.envs.step_kernel.post_step`) for the
 measured sensors, observation, reward terms, episode end and the ``info`` buffers. The core
-samples the sea once per physics step by default (``sea_sampling="step"``; ``"stage"`` = exact
-sea at every RK4 stage, 4x the sea work). Only
+samples the sea once per agent step by default (``sea_sampling="call"``; ``"step"`` = once per
+RK4 step, ``"stage"`` = exact sea at every RK4 stage) in a spectral sea of 100 components
+(:data:`ENV_COMPONENTS`, :data:`ENV_SEA_SAMPLING`). Only
 resets (and the streaming extension of the shaped-noise tables, every ``SHAPED_NOISE_CHUNK``
 seconds per craft) loop over craft in Python.
 
@@ -65,11 +66,14 @@ from .step_kernel import (  # noqa: F401  (the thresholds are part of this modul
     info_views,
     nonfinite_rows,
     post_step,
+    prepare_direct,
     step_times,
 )
 
 __all__ = [
     "CRAFTS",
+    "ENV_COMPONENTS",
+    "ENV_SEA_SAMPLING",
     "EPISODE_KEYS",
     "INFO_KEYS",
     "SENSOR_NOISE_RMS",
@@ -80,6 +84,25 @@ __all__ = [
 
 CRAFTS = ("ref70", "ref70_canard")
 """Craft variants (:func:`~hydrofoil_env.craft.params.ref70`, :func:`~hydrofoil_env.craft.params.ref70_canard`)."""
+
+ENV_COMPONENTS = 100
+"""Default components of the env's spectral sea (the analysis tools and ``hydrofoil-eval`` use 200).
+
+``python benchmarks/components_accuracy.py`` (ACS, 40 kn, upper sea state 4 head sea, 24 seeds x
+300 s, env sampling): the mean RMS steering-station acceleration of the seeds that kept flying is
+1.1673 +- 0.0080 m/s^2 at 100 components, 1.1709 +- 0.0039 at 200 and 1.1615 +- 0.0059 at 400 (no
+trend beyond the standard errors); the acceleration's third-octave band powers are within 0.99 dB
+of those at 400 components (200: 1.21 dB, 64: 2.01 dB). What fewer components do change: a sum of
+N equal-energy random-phase cosines is lighter-tailed than a Gaussian sea (kurtosis 3 - 3 / (2 N)):
+the elevation exceeds 4 sigma 13 % less often at N = 100, 7 % at 200, 3.4 % at 400 (exact, by
+inverting its characteristic function J0(sigma sqrt(2 / N) t)^N), and one episode's RMS varies more
+from seed to seed. Pass ``n_components=200`` or more for extreme-event statistics.
+"""
+
+ENV_SEA_SAMPLING = "call"
+"""Default ``sea_sampling`` of the env: one sea sample per agent step, held over its RK4 steps
+(:data:`hydrofoil_env.sim.core.SEA_SAMPLINGS`; +0.8-1.1 % RMS steering-station acceleration against
+the exact sea in upper sea state 4, ``"step"`` +0.3 %, for a third of the sea work per agent step)."""
 
 SPEED_KN_RANGE = (32.0, 45.0)
 """Speeds at which both variants trim foilborne [kn] (outside: no trim, LinAlgError in the solver)."""
@@ -192,7 +215,8 @@ def make_config(*, sea: str = "spectral", spectrum: str = "neumann", sea_state: 
                 control: str = "direct", agent_hz: float = 20.0, physics_dt: float = PHYSICS_DT,
                 max_episode_steps: int | None = None, sensor_noise: bool = False, craft: str = "ref70",
                 reward_weights: RewardWeights | dict | None = None, residual_scale: float = 0.25,
-                n_components: int = 200, acs_tuning: str = "default", sea_sampling: str = "step") -> EnvConfig:
+                n_components: int = ENV_COMPONENTS, acs_tuning: str = "default",
+                sea_sampling: str = ENV_SEA_SAMPLING) -> EnvConfig:
     """Validate the environment keyword arguments (units in the names); see ``HydrofoilEnv``.
 
     Raises:
@@ -593,7 +617,7 @@ class Batch:
         return info_views(*self._last_info, STEP_INFO_KEYS)
 
     def info_row(self, i: int) -> dict:
-        """Row i of :meth:`info` (NumPy scalars and small views), built without the batch dict."""
+        """Row i of :meth:`info` (Python floats and bools, small views), built without the batch dict."""
         return info_row(*self._last_info, STEP_INFO_KEYS, i)
 
     def step_arrays(self, action: np.ndarray):
@@ -603,13 +627,17 @@ class Batch:
             (obs (n, 16) float32, reward (n,), terminated (n,), truncated (n,)).
         """
         cfg = self.cfg
-        u = self.command(action)
         u_prev = self.u
-        t0, steps, t1 = step_times(self.steps, cfg.n_substeps, cfg.physics_dt)  # t1 = self.time after this step
+        if self._acs is None:  # one call: command, state copies, times (t1 = self.time after this step)
+            u, x, aux, t0, steps, t1 = prepare_direct(action, self.limits, u_prev, self.x, self.aux, self.steps,
+                                                      cfg.n_substeps, cfg.physics_dt)
+        else:
+            u = self.command(action)
+            t0, steps, t1 = step_times(self.steps, cfg.n_substeps, cfg.physics_dt)
+            x = self.x.copy()
+            aux = self.aux.copy()
         self.sea.ensure(t0, cfg.dt)
         # one kernel call: the substeps and the sensors/diagnostics at the new instant
-        x = self.x.copy()
-        aux = self.aux.copy()
         diag = advance_final(self.model, x, aux, u, self.sea.view, t0, cfg.physics_dt, cfg.n_substeps, self.sea.zb,
                              t1, sea_sampling=cfg.sea_sampling)
         # one kernel call: the finiteness check and (all rows finite) the post-step

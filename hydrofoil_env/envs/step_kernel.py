@@ -36,7 +36,7 @@ from .spaces import observe_row, wrap_angle
 
 __all__ = ["FLAG_FIELDS", "FLOAT_FIELDS", "MAX_HULL_LOAD", "MAX_KEEL_IMMERSION", "MAX_PITCH", "MAX_ROLL",
            "MIN_FOIL_DEPTH", "MIN_SPEED_FRACTION", "SHAPED_NOISE_HEADING_TOL", "SHAPED_NOISE_SPEED_TOL", "finish_step",
-           "info_row", "info_views", "nonfinite_rows", "post_step", "step_times"]
+           "info_row", "info_views", "nonfinite_rows", "post_step", "prepare_direct", "step_times"]
 
 # Episode end (crash) thresholds.
 MAX_ROLL = 30.0 * DEG
@@ -192,6 +192,22 @@ def step_times(steps, n_substeps, physics_dt):
 
 
 @njit(cache=True, nogil=True)
+def prepare_direct(action, limits, u, x, aux, steps, n_substeps, physics_dt):
+    """The inputs of one direct-control agent step in one call.
+
+    Returns:
+        (command = ``u`` with its surface columns ``action * limits`` [rad] (n, 5), copies of ``x``
+        and ``aux`` for the core to advance in place, then :func:`step_times`).
+    """
+    cmd = u.copy()
+    for i in range(action.shape[0]):
+        for j in range(action.shape[1]):
+            cmd[i, j] = action[i, j] * limits[j]
+    t0, s1, t1 = step_times(steps, n_substeps, physics_dt)
+    return cmd, x.copy(), aux.copy(), t0, s1, t1
+
+
+@njit(cache=True, nogil=True)
 def nonfinite_rows(x):
     """((n,) rows of x with a NaN or inf, whether there is any)."""
     bad = np.zeros(x.shape[0], dtype=np.bool_)
@@ -257,9 +273,9 @@ def _row_plan(keys: tuple[str, ...]) -> tuple:
 
 
 def info_row(fb: np.ndarray, bb: np.ndarray, keys: tuple[str, ...], i: int) -> dict:
-    """The info dict of craft i: the i-th entries of :func:`info_views` (NumPy scalars, (w,) views)."""
+    """The info dict of craft i: the i-th entries of :func:`info_views` (Python floats and bools, (w,) views)."""
     getter, multi = _row_plan(keys)
-    out = dict(zip(keys, getter(list(fb[:, i]) + list(bb[:, i])), strict=True))  # NumPy scalars
+    out = dict(zip(keys, getter(fb[:, i].tolist() + bb[:, i].tolist()), strict=True))  # one C call per buffer
     for k, which, r, w in multi:
         out[k] = (fb, bb)[which][r:r + w, i]
     return out

@@ -366,9 +366,10 @@ def components_line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, 
     once (as in ``components_point_fast_row``) and advanced point to point by exp(i k.s) and
     exp(-k s_z): one complex and one real multiply per point and component instead of a fresh
     sin, cos and exp. Equal to the direct evaluation at each point to ~1e-12 of the amplitude sum
-    (the direct phase argument itself carries ~1e-16 |arg| rounding). Where the row crosses the
-    mean surface (the depth clamp max(z, 0) is not linear along it) or max(k) |s_z| > 64, the
-    points are evaluated directly.
+    (the direct phase argument itself carries ~1e-16 |arg| rounding). A row crossing the mean
+    surface is two straight segments (the depth clamp max(z, 0) is linear on each): the depth
+    factor restarts at the first point past the crossing (one exp per component). Where
+    max(k) |s_z| > 64 the points are evaluated directly.
 
     Args:
         amp, omega, kx, ky, phase: (n, N) component arrays [m, rad/s, rad/m, rad/m, rad].
@@ -430,12 +431,20 @@ def _line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k
     """The row sampler of :func:`components_line_row` (attached points if ``has_att``, see ``zeta_only`` there)."""
     n_pts = rows.shape[0]
     z_last = p0z + (n_pts - 1) * sz
+    m_sw = n_pts  # crossing rows: the first point on the other side of the mean surface
     if p0z >= 0.0 and z_last >= 0.0 and k_max * abs(sz) <= -_EXP_FLOOR:
         d0 = p0z
         dz = sz
     elif p0z <= 0.0 and z_last <= 0.0:
         d0 = 0.0
         dz = 0.0
+    elif k_max * abs(sz) <= -_EXP_FLOOR:  # the row crosses the mean surface once: two straight segments
+        first_sub = p0z > 0.0
+        m_sw = 1
+        while (p0z + m_sw * sz > 0.0) == first_sub:
+            m_sw += 1
+        d0 = p0z if first_sub else 0.0
+        dz = sz if first_sub else 0.0
     else:
         for m in range(n_pts):
             r = rows[m]
@@ -457,15 +466,16 @@ def _line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k
         c, sn = _sincos(kx[i, j] * sx + ky[i, j] * sy)
         cs[j] = c
         ss[j] = sn
-    submerged = not (d0 == 0.0 and dz == 0.0)
+    crossing = m_sw < n_pts
+    submerged = not (d0 == 0.0 and dz == 0.0) and not crossing
     amp_i = amp[i]
-    if zeta_only and not submerged:
+    if zeta_only and not submerged and not crossing:
         for m in range(n_pts):
             r = rows[m]
             out[r, 0] = _line_zeta(amp_i, cb, sb, cs, ss)
             out[r, 4] = 2.0
         return
-    if not submerged:  # a row at or above the mean surface (hull): exp(-k * 0) = 1 exactly
+    if d0 == 0.0 and dz == 0.0:  # at or above the mean surface (hull): exp(-k * 0) = 1 exactly
         for j in range(amp.shape[1]):
             eb[j] = 1.0
             es[j] = 1.0
@@ -475,6 +485,16 @@ def _line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k
             es[j] = _exp_small(-k[j] * dz)
     attach = has_att and submerged and k_max * abs(dz_att) <= -_EXP_FLOOR
     for m in range(n_pts):
+        if m == m_sw:  # crossing row: the depth factor of the second segment
+            if dz != 0.0:  # submerged -> above
+                for j in range(amp.shape[1]):
+                    eb[j] = 1.0
+                    es[j] = 1.0
+            else:  # above -> submerged
+                d_sw = p0z + m * sz
+                for j in range(amp.shape[1]):
+                    eb[j] = _exp_small(-k[j] * d_sw)
+                    es[j] = _exp_small(-k[j] * sz)
         if attach and att[m] >= 0 and p0z + m * sz + dz_att >= 0.0:
             a = att[m]
             out[a, 0], out[a, 1], out[a, 2], out[a, 3] = _line_point(amp_i, pre[0], pre[1], pre[2], cb, sb, eb,

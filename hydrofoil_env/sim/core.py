@@ -17,8 +17,11 @@ elevation and orbital velocity for the four stages while the body kinematics (po
 velocities) stay exact per stage: 4x fewer sea samples, a forcing error O(dt^2) (the scheme is 2nd
 order in waves). Paper case (upper sea state 4, 40 kn head sea, ACS, 60 s, dt = 0.01 s): the RMS
 difference from ``"stage"`` is 0.07 % of the RMS steering-station acceleration and 0.02 % of the RMS
-pitch (``benchmarks/sea_sampling_accuracy.py``). Recorded and final diagnostics are always evaluated
-with the sea sampled at their instant (as :func:`evaluate`).
+pitch (``benchmarks/sea_sampling_accuracy.py``). ``"call"`` holds one sample for all ``n_steps`` of a
+call (midpoint of the call, positions predicted from its start state): the environment's default, one
+sample per 20 Hz agent step instead of one per RK4 step; with ``n_steps = 1`` it is ``"step"``.
+Recorded and final diagnostics are always evaluated with the sea sampled at their instant (as
+:func:`evaluate`).
 
 Sea rows: with a component sea of N >= 8 components the foil strips (one row per foil span) and
 the hull stations (one keel row) are sampled by phasor recurrence along each straight row
@@ -160,7 +163,7 @@ def update_flags(model, x, u, aux, work):
 
 @njit(cache=True, nogil=True)
 def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final,
-                t_fin, fin_xdot, fin_diag, lines):
+                t_fin, fin_xdot, fin_diag, lines, hold_call):
     """Advance craft ``i`` by ``n_steps`` RK4 steps in place (``x``, ``aux``), optionally recording.
 
     When ``record`` is set, ``rec_x[s]``, ``rec_aux[s]`` and ``rec_diag[s]`` receive the state,
@@ -188,8 +191,8 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
     h = 0.5 * dt
     for s in range(n_steps):
         t = t0 + s * dt
-        if held:
-            hold_context(x, t, dt, ctx)
+        if held and (s == 0 or not hold_call):
+            hold_context(x, t, dt * n_steps if hold_call else dt, ctx)
             hold[:, 4] = 0.0
         stage = 0
         checked = False
@@ -242,26 +245,26 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
 
 @njit(cache=True, nogil=True)
 def _advance_serial(model, sea, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final,
-                    t_fin, fin_xdot, fin_diag, lines):
+                    t_fin, fin_xdot, fin_diag, lines, hold_call):
     for i in range(x.shape[0]):
         advance_one(model, sea, i, x[i], u[i], aux[i], t[i], dt, n_steps, zb[i], rec_x[i], rec_aux[i],
-                    rec_diag[i], record, held, final, t_fin[i], fin_xdot[i], fin_diag[i], lines)
+                    rec_diag[i], record, held, final, t_fin[i], fin_xdot[i], fin_diag[i], lines, hold_call)
 
 
 @njit(cache=True, nogil=True)
 def _advance_flat(m, s, ln, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final, t_fin,
-                  fin_xdot, fin_diag):
+                  fin_xdot, fin_diag, hold_call):
     """:func:`_advance_serial` with the model, sea view and line set passed as plain tuples of their fields.
 
     Numba types a plain tuple of arrays in C but a NamedTuple through Python (~5 us per call for the
     three), so the Python side passes ``tuple(model)`` etc. and they are rebuilt here.
     """
     _advance_serial(CraftModel(*m), SeaView(*s), x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record,
-                    held, final, t_fin, fin_xdot, fin_diag, LineSet(*ln))
+                    held, final, t_fin, fin_xdot, fin_diag, LineSet(*ln), hold_call)
 
 
 def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, parallel, held=False,
-         final=False, t_fin=None, fin_xdot=None, fin_diag=None) -> None:
+         final=False, t_fin=None, fin_xdot=None, fin_diag=None, hold_call=False) -> None:
     """Run the kernel on all craft, split into one contiguous chunk per core for n >= 16."""
     n = x.shape[0]
     if t_fin is None:
@@ -270,7 +273,7 @@ def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, r
     lines = point_lines(model)
     if _runs_serial(n, parallel):
         _advance_flat(tuple(model), tuple(sea), tuple(lines), x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux,
-                      rec_diag, record, held, final, t_fin, fin_xdot, fin_diag)
+                      rec_diag, record, held, final, t_fin, fin_xdot, fin_diag, hold_call)
         return
     workers = min(_CPUS, n)
     edges = np.linspace(0, n, workers + 1).astype(int)
@@ -278,7 +281,7 @@ def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, r
     def chunk(a: int, b: int) -> None:
         _advance_serial(model, _slice_view(sea, a, b), x[a:b], u[a:b], aux[a:b], tt[a:b], dt, n_steps, zb[a:b],
                         rec_x[a:b], rec_aux[a:b], rec_diag[a:b], record, held, final, t_fin[a:b], fin_xdot[a:b],
-                        fin_diag[a:b], lines)
+                        fin_diag[a:b], lines, hold_call)
 
     pool = _pool(workers)
     futures = [pool.submit(chunk, int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]
@@ -352,20 +355,28 @@ def _times(t: float | np.ndarray, n: int) -> np.ndarray:
     return tt
 
 
-SEA_SAMPLINGS = ("stage", "step")
+SEA_SAMPLINGS = ("stage", "step", "call")
 """Sea sampling of the RK4 step: ``"stage"`` samples the sea at every stage's time and point
 positions (exact forcing, RK4 stays 4th order); ``"step"`` samples it once per step, at the midpoint
 time t + dt/2 and the point positions predicted from the step-start state (x_p + v_p dt/2), and
 holds it for the four stages while the body kinematics stay exact per stage (submergence =
-z_point(stage) + zeta_held): 4x fewer sea samples, forcing error O(dt^2)."""
+z_point(stage) + zeta_held): 4x fewer sea samples, forcing error O(dt^2). ``"call"`` is ``"step"``
+with one sample held over all n steps of an :func:`advance` call (midpoint t + n dt / 2, positions
+x_p + v_p n dt / 2): the env's 20 Hz agent step; forcing error O((n dt)^2). Accuracy of ``"call"``
+with two 0.025-s steps (``benchmarks/physics_dt_accuracy.py --samplings step call``, ACS, 40 kn,
+upper sea state 4, 3 seeds x 120 s, against dt = 0.005 s ``"stage"``): RMS steering-station
+acceleration +1.08 % head sea, +1.07 % 30 deg bow sea (``"step"``: +0.31 %, +0.34 %); RMS pitch
+-0.03 %, RMS bow-height error -0.2 %."""
 
 
-def _held(sea_sampling: str) -> bool:
-    """True for ``sea_sampling="step"`` (held sea), False for ``"stage"``; ValueError otherwise."""
+def _held(sea_sampling: str) -> tuple[bool, bool]:
+    """(held, hold_call) of a ``sea_sampling``; ValueError for an unknown one."""
     if sea_sampling == "stage":
-        return False
+        return False, False
     if sea_sampling == "step":
-        return True
+        return True, False
+    if sea_sampling == "call":
+        return True, True
     raise ValueError(f"sea_sampling must be one of {SEA_SAMPLINGS}, got {sea_sampling!r}")
 
 
@@ -388,8 +399,8 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
         zeta_bound: Optional precomputed :func:`sea_bound` (saves work when called repeatedly).
         parallel: Split the batch over the cores in threads (default: n >= 16).
         validate: Check state and command (cheap; turn off only in trusted inner loops).
-        sea_sampling: ``"stage"`` (default, exact sea at every RK4 stage) or ``"step"`` (sea sampled
-            once per step and held, see :data:`SEA_SAMPLINGS`).
+        sea_sampling: ``"stage"`` (default, exact sea at every RK4 stage), ``"step"`` (sea sampled
+            once per step and held) or ``"call"`` (once per call), see :data:`SEA_SAMPLINGS`.
         final_diag: Also return the diagnostics (n, ND) of the end state, from the same kernel call;
             equal to ``evaluate(model, new_state, command, sea, t_final)[1]``.
         t_final: Time of the end-state diagnostics [s] (scalar or (n,); default ``t + n_steps dt``).
@@ -399,7 +410,7 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
         ``final_diag`` the end-state diagnostics are appended: ``(state, diag)`` or
         ``(state, records, diag)``.
     """
-    held = _held(sea_sampling)
+    held, hold_call = _held(sea_sampling)
     if validate:
         state = validate_state(model, state)
         n = state.x.shape[0]
@@ -428,10 +439,10 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
         fin_xdot = np.empty((n, lay.n_state))
         fin_diag = np.empty((n, lay.n_diag))
         _run(model, sea, x, u, aux, tt, float(dt), int(n_steps), zb, rec_x, rec_aux, rec_diag, bool(record),
-             parallel, held, True, t_fin, fin_xdot, fin_diag)
+             parallel, held, True, t_fin, fin_xdot, fin_diag, hold_call)
     else:
         _run(model, sea, x, u, aux, tt, float(dt), int(n_steps), zb, rec_x, rec_aux, rec_diag, bool(record),
-             parallel, held)
+             parallel, held, hold_call=hold_call)
     new = CoreState(x, aux)
     out = (new, (rec_x, rec_aux, rec_diag)) if record else (new,)
     if final_diag:
@@ -456,9 +467,9 @@ def advance_final(model: CraftModel, x: np.ndarray, aux: np.ndarray, u: np.ndarr
     fin_xdot = np.empty((n, x.shape[1]))
     fin_diag = np.empty((n, n_diag(model.strip.shape[0])))  # (layout() costs ~0.5 us per call)
     e = np.empty((n, 0, 0))
-    held = _held(sea_sampling)
+    held, hold_call = _held(sea_sampling)
     _run(model, sea, x, u, aux, t, float(dt), int(n_steps), zeta_bound, e, e, e, False, None, held, True, t_final,
-         fin_xdot, fin_diag)
+         fin_xdot, fin_diag, hold_call)
     return fin_diag
 
 

@@ -39,7 +39,8 @@ def test_zero_residual_equals_simulate_with_acs(kwargs):
 
     dt, every = b.cfg.physics_dt, b.cfg.n_substeps
     assert dt == PHYSICS_DT  # the env's default step is the one of simulate / hydrofoil-eval
-    traj = simulate(b.model, view, acs, duration=n_steps * 0.05, initial=tr, control_dt=0.05)
+    traj = simulate(b.model, view, acs, duration=n_steps * 0.05, initial=tr, control_dt=0.05,
+                    sea_sampling=b.cfg.sea_sampling)
     # bit-identical states at every agent step, identical measured sensors
     assert np.array_equal(np.array(xs), traj.x[0, every::every])
     assert np.array_equal(b.measured[0], traj.measured[0, -1])
@@ -89,7 +90,8 @@ def test_shaped_noise_streams_and_matches_simulate():
 
     view = sea_copy.core_view_until(n_steps * 0.05 + 0.1, t_start=0.0)  # the whole episode in one table
     every = b.cfg.n_substeps
-    traj = simulate(b.model, view, acs, duration=n_steps * 0.05, dt=b.cfg.physics_dt, initial=tr, control_dt=0.05)
+    traj = simulate(b.model, view, acs, duration=n_steps * 0.05, dt=b.cfg.physics_dt, initial=tr, control_dt=0.05,
+                    sea_sampling=b.cfg.sea_sampling)
     xs = np.array(xs)
     sim = traj.x[0, every::every]
     # bit-identical up to the first table extension (10 s); after it the streamed table has a later

@@ -44,7 +44,8 @@ def test_make_vec_column_equals_single_env(kwargs):
             else:
                 o, r, te, tr, inf = env.step(a[k])
                 for key in REWARD_TERMS + ("az_steering", "foil_submergence", "broached"):
-                    assert data_equivalence(info[key][k], inf[key], exact=True), key
+                    # the single env gives Python scalars, the vector env (n,) arrays: compare values and dtypes
+                    assert data_equivalence(np.asarray(info[key][k]), np.asarray(inf[key]), exact=True), key
             assert np.array_equal(obs[k], o)
             assert rew[k] == r and term[k] == te and trunc[k] == tr
             assert np.array_equal(venv.batch.x[k], env.unwrapped.batch.x[0])

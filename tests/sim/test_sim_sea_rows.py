@@ -103,9 +103,10 @@ def test_attached_points_equal_direct_points(z0, d_att):
     assert np.all(out[8] == 0.0)
 
 
-@pytest.mark.parametrize("z0, dz", [(1.5, 0.05), (-2.0, 0.1), (-0.3, 0.2), (30.0, -0.8)],
-                         ids=["below", "above", "crossing", "deep"])
+@pytest.mark.parametrize("z0, dz", [(1.5, 0.05), (-2.0, 0.1), (-0.3, 0.2), (0.7, -0.25), (30.0, -0.8)],
+                         ids=["below", "above", "crossing_down", "crossing_up", "deep"])
 def test_line_row_equals_direct_points(z0, dz):
+    """A row by phasor recurrence equals direct sampling to ~1e-12 (a row crossing the mean surface: two segments)."""
     sea = _sea(4, spreading=5.0)
     n_comp = sea.amp.shape[1]
     pre = np.empty((4, n_comp))
@@ -126,7 +127,7 @@ def test_line_row_equals_direct_points(z0, dz):
     assert np.all(out[[4, 6], :] == 0.0)  # rows not listed are untouched
 
 
-@pytest.mark.parametrize("z0, dz", [(-2.0, 0.1), (1.5, 0.05)], ids=["above", "below"])
+@pytest.mark.parametrize("z0, dz", [(-2.0, 0.1), (1.5, 0.05), (-0.5, 0.2)], ids=["above", "below", "crossing"])
 def test_zeta_only_row_above_the_surface(z0, dz):
     """``zeta_only``: a row above the mean surface gets the elevation only (flag 2), others full sums."""
     sea = _sea(6)
@@ -143,7 +144,7 @@ def test_zeta_only_row_above_the_surface(z0, dz):
     for m in rows:
         ref = components_point_fast_row(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, 0, 41.2, *(p0 + m * step))
         assert abs(out[m, 0] - ref[0]) <= 1e-12 * scale
-        if z0 < 0.0:
+        if z0 + 5 * dz < 0.0:  # the whole row above the mean surface
             assert out[m, 4] == 2.0 and np.all(out[m, 1:4] == 7.0)  # velocities not written
         else:
             assert out[m, 4] == 1.0 and np.allclose(out[m, 1:4], ref[1:], rtol=0, atol=1e-12 * scale)

@@ -1,4 +1,4 @@
-"""``sea_sampling="step"`` (sea held over the RK4 step) and ``advance(..., final_diag=True)``."""
+"""``sea_sampling="step"`` / ``"call"`` (sea held over the RK4 step / the call), ``advance(..., final_diag=True)``."""
 
 import numpy as np
 import pytest
@@ -43,7 +43,38 @@ def test_step_mode_calm_water_equals_stage(model, trimmed):
     assert np.array_equal(a.x, b.x) and np.array_equal(a.aux, b.aux)
 
 
-@pytest.mark.parametrize("mode", ["stage", "step"])
+def _calls(model, state, cmd, sea, dt, n_per_call, duration):
+    """x after ``duration`` of calls of ``n_per_call`` steps each with ``sea_sampling="call"``."""
+    st = state
+    for k in range(int(round(duration / (dt * n_per_call)))):
+        st = advance(model, st, cmd, sea, k * n_per_call * dt, dt, n_per_call, sea_sampling="call")
+    return st.x[0]
+
+
+def test_call_mode_is_step_mode_for_one_step_calls(model, trimmed):
+    sea = regular_head_sea(1, height=1.0, length=40.0, phase=0.4)
+    st = _state(trimmed)
+    a, b = st, st
+    for k in range(30):
+        a = advance(model, a, trimmed.command, sea, k * 0.01, 0.01, 1, sea_sampling="call")
+        b = advance(model, b, trimmed.command, sea, k * 0.01, 0.01, 1, sea_sampling="step")
+    assert np.array_equal(a.x, b.x) and np.array_equal(a.aux, b.aux)
+
+
+def test_call_mode_is_second_order_in_the_hold_interval(model, trimmed):
+    """One sample held over n RK4 steps: the forcing error scales with (n dt)^2 at a fixed dt."""
+    sea = regular_head_sea(1, height=1.0, length=40.0, phase=0.4)
+    st = _state(trimmed)
+    cmd = trimmed.command.copy()
+    cmd[3] = 0.5 * DEG
+    idx = [2, 3, 4, 6, 7, 8, 9, 10, 11]
+    ref = _run(model, st, cmd, sea, 0.005, 2.0, "stage")[idx]
+    e = [np.abs(_calls(model, st, cmd, sea, 0.005, n, 2.0)[idx] - ref).max() for n in (2, 4, 8)]
+    assert 1.7 < np.log2(e[1] / e[0]) < 2.3 and 1.7 < np.log2(e[2] / e[1]) < 2.3
+    assert e[1] < 1e-3  # the env's 0.05-s hold at a finer step
+
+
+@pytest.mark.parametrize("mode", ["stage", "step", "call"])
 def test_final_diag_and_records_equal_evaluate(model, trimmed, mode):
     n = 20  # threaded split
     rng = np.random.default_rng(3)
