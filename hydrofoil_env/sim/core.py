@@ -270,11 +270,12 @@ def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, r
     if t_fin is None:
         t_fin = tt
         fin_xdot = fin_diag = np.empty((n, 0))
-    lines = point_lines(model)
     if _runs_serial(n, parallel):
-        _advance_flat(tuple(model), tuple(sea), tuple(lines), x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux,
-                      rec_diag, record, held, final, t_fin, fin_xdot, fin_diag, hold_call)
+        m, ln = _flat_model(model)
+        _advance_flat(m, _flat_sea(sea), ln, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held,
+                      final, t_fin, fin_xdot, fin_diag, hold_call)
         return
+    lines = point_lines(model)
     workers = min(_CPUS, n)
     edges = np.linspace(0, n, workers + 1).astype(int)
 
@@ -287,6 +288,34 @@ def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, r
     futures = [pool.submit(chunk, int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]
     for f in futures:
         f.result()
+
+
+_FLAT_MODELS: dict[int, tuple] = {}  # id(model) -> (model, tuple(model), tuple(point_lines(model)))
+_FLAT_SEAS: dict[int, tuple] = {}  # id(view) -> (view, tuple(view)), the last few views only
+
+
+def _flat_model(model: CraftModel) -> tuple[tuple, tuple]:
+    """(tuple(model), tuple(point_lines(model))) for :func:`_advance_flat`, cached per model object.
+
+    The cache holds the model itself, so its id cannot be reused while cached; the tuples hold the
+    model's own arrays, so in-place changes to them are seen.
+    """
+    hit = _FLAT_MODELS.get(id(model))
+    if hit is None or hit[0] is not model:
+        if len(_FLAT_MODELS) >= 16:
+            _FLAT_MODELS.clear()
+        hit = _FLAT_MODELS[id(model)] = (model, tuple(model), tuple(point_lines(model)))
+    return hit[1], hit[2]
+
+
+def _flat_sea(sea: SeaView) -> tuple:
+    """tuple(sea) for :func:`_advance_flat`, cached for the last few view objects (a view is immutable)."""
+    hit = _FLAT_SEAS.get(id(sea))
+    if hit is None or hit[0] is not sea:
+        if len(_FLAT_SEAS) >= 4:  # views can be large (n x N components): keep few alive
+            _FLAT_SEAS.clear()
+        hit = _FLAT_SEAS[id(sea)] = (sea, tuple(sea))
+    return hit[1]
 
 
 def _runs_serial(n: int, parallel: bool | None = None) -> bool:
