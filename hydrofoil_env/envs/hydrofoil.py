@@ -152,8 +152,8 @@ class HydrofoilEnv(gym.Env):
     steering-station acceleration is +1.1 % with ``"call"`` and +0.3 % with ``"step"``. 100
     components give the RMS and third-octave spectrum of 400 within the seed-to-seed noise
     (``ENV_COMPONENTS``); extreme crests are a little rarer than with 200. The defaults are the fast
-    training settings; ``hydrofoil-eval`` evaluates with 200 components and ``"step"``
-    (``n_components=200, sea_sampling="step"`` makes the env match it). The sensors are always
+    training settings; ``hydrofoil-eval`` and ``simulate`` use 200 components and ``"step"``
+    (``n_components=200, sea_sampling="step"`` gives the env their sea model and sampling). The sensors are always
     evaluated with the sea at the agent-step instant.
 
     The shaped-noise sea (paper eqs 11-16) is valid on a straight course at constant speed only.

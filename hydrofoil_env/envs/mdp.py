@@ -101,8 +101,8 @@ from seed to seed. Pass ``n_components=200`` or more for extreme-event statistic
 
 ENV_SEA_SAMPLING = "call"
 """Default ``sea_sampling`` of the env: one sea sample per agent step, held over its RK4 steps
-(:data:`hydrofoil_env.sim.core.SEA_SAMPLINGS`; +0.8-1.1 % RMS steering-station acceleration against
-the exact sea in upper sea state 4, ``"step"`` +0.3 %, for a third of the sea work per agent step)."""
+(:data:`hydrofoil_env.sim.core.SEA_SAMPLINGS`; RMS steering-station acceleration +1.1 % against the
+exact sea in upper sea state 4, ``"step"`` +0.3 %; 2 sea samplings per agent step instead of 3)."""
 
 SPEED_KN_RANGE = (32.0, 45.0)
 """Speeds at which both variants trim foilborne [kn] (outside: no trim, LinAlgError in the solver)."""
