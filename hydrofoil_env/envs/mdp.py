@@ -61,6 +61,7 @@ from .step_kernel import (  # noqa: F401  (the thresholds are part of this modul
     N_FLOAT,
     SHAPED_NOISE_HEADING_TOL,
     SHAPED_NOISE_SPEED_TOL,
+    direct_command,
     finish_step,
     info_row,
     info_views,
@@ -591,9 +592,7 @@ class Batch:
         """(n, 5) core command for (n, 4) actions in [-1, 1] (advances the ACS state in residual mode)."""
         cfg = self.cfg
         if self._acs is None:
-            u = self.u.copy()
-            spaces.action_to_surfaces(action, self.limits, out=u[:, :4])
-            return u
+            return direct_command(action, self.limits, self.u)
         setpoint = np.stack([self.h_set, np.zeros(self.n), self.v_set], axis=1)
         u, self.acs_state = self._acs[1](self.acs_p, self.acs_state, self.measured, setpoint, cfg.dt)
         u = np.array(u, dtype=float)

@@ -36,7 +36,8 @@ from .spaces import observe_row, wrap_angle
 
 __all__ = ["FLAG_FIELDS", "FLOAT_FIELDS", "MAX_HULL_LOAD", "MAX_KEEL_IMMERSION", "MAX_PITCH", "MAX_ROLL",
            "MIN_FOIL_DEPTH", "MIN_SPEED_FRACTION", "SHAPED_NOISE_HEADING_TOL", "SHAPED_NOISE_SPEED_TOL", "finish_step",
-           "info_row", "info_views", "nonfinite_rows", "post_step", "prepare_direct", "step_times"]
+           "direct_command", "info_row", "info_views", "nonfinite_rows", "post_step", "prepare_direct",
+           "step_times"]
 
 # Episode end (crash) thresholds.
 MAX_ROLL = 30.0 * DEG
@@ -192,19 +193,25 @@ def step_times(steps, n_substeps, physics_dt):
 
 
 @njit(cache=True, nogil=True)
-def prepare_direct(action, limits, u, x, aux, steps, n_substeps, physics_dt):
-    """The inputs of one direct-control agent step in one call.
-
-    Returns:
-        (command = ``u`` with its surface columns ``action * limits`` [rad] (n, 5), copies of ``x``
-        and ``aux`` for the core to advance in place, then :func:`step_times`).
-    """
+def direct_command(action, limits, u):
+    """(n, 5) core command of direct control: a copy of ``u`` with the surface columns ``action * limits`` [rad]."""
     cmd = u.copy()
     for i in range(action.shape[0]):
         for j in range(action.shape[1]):
             cmd[i, j] = action[i, j] * limits[j]
+    return cmd
+
+
+@njit(cache=True, nogil=True)
+def prepare_direct(action, limits, u, x, aux, steps, n_substeps, physics_dt):
+    """The inputs of one direct-control agent step in one call.
+
+    Returns:
+        (:func:`direct_command`, copies of ``x`` and ``aux`` for the core to advance in place, then
+        :func:`step_times`).
+    """
     t0, s1, t1 = step_times(steps, n_substeps, physics_dt)
-    return cmd, x.copy(), aux.copy(), t0, s1, t1
+    return direct_command(action, limits, u), x.copy(), aux.copy(), t0, s1, t1
 
 
 @njit(cache=True, nogil=True)

@@ -432,6 +432,7 @@ def _line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k
     n_pts = rows.shape[0]
     z_last = p0z + (n_pts - 1) * sz
     m_sw = n_pts  # crossing rows: the first point on the other side of the mean surface
+    first_sub = False  # crossing rows: the first segment is submerged
     if p0z >= 0.0 and z_last >= 0.0 and k_max * abs(sz) <= -_EXP_FLOOR:
         d0 = p0z
         dz = sz
@@ -467,15 +468,16 @@ def _line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k
         cs[j] = c
         ss[j] = sn
     crossing = m_sw < n_pts
-    submerged = not (d0 == 0.0 and dz == 0.0) and not crossing
+    above = d0 == 0.0 and dz == 0.0  # the (first) segment at or above the mean surface
+    submerged = not above and not crossing  # the whole row
     amp_i = amp[i]
-    if zeta_only and not submerged and not crossing:
+    if zeta_only and above and not crossing:
         for m in range(n_pts):
             r = rows[m]
             out[r, 0] = _line_zeta(amp_i, cb, sb, cs, ss)
             out[r, 4] = 2.0
         return
-    if d0 == 0.0 and dz == 0.0:  # at or above the mean surface (hull): exp(-k * 0) = 1 exactly
+    if above:  # exp(-k * 0) = 1 exactly
         for j in range(amp.shape[1]):
             eb[j] = 1.0
             es[j] = 1.0
@@ -486,7 +488,7 @@ def _line_row(amp, omega, kx, ky, phase, i, t, p0x, p0y, p0z, sx, sy, sz, pre, k
     attach = has_att and submerged and k_max * abs(dz_att) <= -_EXP_FLOOR
     for m in range(n_pts):
         if m == m_sw:  # crossing row: the depth factor of the second segment
-            if dz != 0.0:  # submerged -> above
+            if first_sub:  # submerged -> above
                 for j in range(amp.shape[1]):
                     eb[j] = 1.0
                     es[j] = 1.0
