@@ -20,6 +20,10 @@ of the set-point or a foil's mean submergence below -0.25 m; or a non-finite sta
 ``terminated``, ``terminated_at_s``, ``termination_cause`` and ``foilborne_s``, and every statistic,
 event count and peak covers the foilborne time only (warm-up to the crash): a crashed craft is a
 crash, not a ride. A brief keel touch on a crest counts in ``hull_contacts`` but does not end a run.
+
+Sensors: the one sensor model of the env (:mod:`hydrofoil_env.craft.sensor_noise`, counter-based
+noise keyed per run; the key is drawn from the seed's noise stream as the env draws it at a reset),
+so a craft with noisy sensors is measured here as in training (REF-70's defaults are noise-free).
 """
 
 from __future__ import annotations

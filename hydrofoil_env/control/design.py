@@ -22,7 +22,8 @@ import numpy as np
 from scipy.linalg import expm
 
 from ..craft.layout import C_THROTTLE, D_SENS, I_DELTA, IP, IR, IU, IW, N_SENS
-from ..craft.model import CraftModel, build_model
+from ..craft.model import P_SENSOR_LAG, CraftModel, build_model
+from ..craft.params import CraftParams
 from ..sea.core_view import calm_view
 from ..sim.core import evaluate
 from ..sim.trim import TrimResult, jacobians, rigid_body_eigenvalues, trim
@@ -315,10 +316,15 @@ def design_acs(model: CraftModel | object, *, tuning: str = "default", speed: fl
 
 
 _REF70_MODEL: list[CraftModel] = []  # REF-70's model arrays, built once for is_ref70
+_SENSOR_QUALITY = ("height_noise", "gyro_noise", "rate_noise", "accel_noise", "speed_noise", "lag")
 
 
 def is_ref70(craft: object) -> bool:
-    """True for REF-70: None, a CraftParams equal to ``ref70()`` or a CraftModel with REF-70's arrays."""
+    """True for REF-70: None, a CraftParams equal to ``ref70()`` or a CraftModel with REF-70's arrays.
+
+    Sensor noise and lag are not part of the comparison: they are the quality of the instruments,
+    not the craft the gains were tuned for (so ``sensor_noise=True`` flies REF-70's gains).
+    """
     from ..craft.params import ref70
 
     if craft is None:
@@ -326,7 +332,17 @@ def is_ref70(craft: object) -> bool:
     if isinstance(craft, CraftModel):
         if not _REF70_MODEL:
             _REF70_MODEL.append(build_model(ref70()))
-        return all(np.array_equal(a, b) for a, b in zip(craft, _REF70_MODEL[0], strict=True))
+        ref = _REF70_MODEL[0]
+        for name, a, b in zip(CraftModel._fields, craft, ref, strict=True):
+            if name == "sensor_noise":
+                continue
+            if name == "scal":
+                a, b = np.delete(a, P_SENSOR_LAG), np.delete(b, P_SENSOR_LAG)
+            if not np.array_equal(a, b):
+                return False
+        return True
+    if isinstance(craft, CraftParams):
+        craft = replace(craft, sensors=replace(craft.sensors, **dict.fromkeys(_SENSOR_QUALITY, 0.0)))
     return craft == ref70()
 
 

@@ -6,9 +6,11 @@ vertical accelerometers at the CG, steering station, forward and aft stations [m
 sensor [m] (vertical distance from the sensor down to the local instantaneous water surface);
 speed log [m/s] (body surge speed through the water).
 
-Noise is white Gaussian with the rms of :class:`~hydrofoil_env.craft.params.SensorParams`, drawn
-from the caller's ``numpy.random.Generator``; the lag is a first-order filter with time constant
-``SensorParams.lag`` discretised exactly for the sample interval.
+Noise is white Gaussian with the rms of :class:`~hydrofoil_env.craft.params.SensorParams`, from
+the counter-based model of :mod:`~hydrofoil_env.craft.sensor_noise` (a hash of each row's key, the
+sample index and the channel: the environment's noise, drawn identically here); the lag is a
+first-order filter with time constant ``SensorParams.lag`` discretised exactly for the sample
+interval (the environment requires lag 0).
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ import numpy as np
 
 from .layout import N_SENS, SENSOR_NAMES
 from .model import P_SENSOR_LAG, CraftModel
+from .sensor_noise import sensor_noise
 
 __all__ = ["SENSOR_NAMES", "SensorFilter", "sensor_index", "surface_under_bow_sensor"]
 
@@ -55,28 +58,36 @@ def sensor_index(name: str) -> int:
 class SensorFilter:
     """Seeded noise + first-order lag applied to clean sensor samples of n craft.
 
-    The filter state (the lagged value) is the only state; it is explicit and per instance.
+    The state is the lagged value and the sample counter; both are explicit and per instance.
+    Sample k (the k-th call, from 0) of row i gets the noise
+    ``sensor_noise(keys[i], k, rms)``: the environment's noise of agent step k for the same key.
 
     Args:
         model: The craft model (noise rms and lag from its SensorParams).
-        rng: Noise source; ``None`` = no noise.
+        keys: (n,) uint64 noise keys of the rows (:func:`~hydrofoil_env.craft.sensor_noise.draw_noise_keys`),
+            or ``None`` = no noise.
         dt: Sample interval [s].
     """
 
-    def __init__(self, model: CraftModel, rng: np.random.Generator | None, dt: float) -> None:
+    def __init__(self, model: CraftModel, keys: np.ndarray | None, dt: float) -> None:
         self._sigma = np.asarray(model.sensor_noise, dtype=float)
         lag = float(model.scal[P_SENSOR_LAG])
         self._a = math.exp(-dt / lag) if lag > 0.0 else 0.0
-        self._rng = rng
+        self._keys = None if keys is None else np.asarray(keys, dtype=np.uint64).reshape(-1)
+        self._k = 0
         self._y: np.ndarray | None = None
 
     def __call__(self, clean: np.ndarray) -> np.ndarray:
         """Measured readings (n, 11) from clean readings (n, 11); returns a new array."""
         clean = np.asarray(clean, dtype=float)
-        if clean.shape[-1] != N_SENS:
-            raise ValueError(f"clean sensor array must end in {N_SENS} channels, got {clean.shape}")
+        if clean.ndim != 2 or clean.shape[-1] != N_SENS:
+            raise ValueError(f"clean sensor array must be (n, {N_SENS}), got {clean.shape}")
         y = clean if self._y is None or self._a == 0.0 else self._a * self._y + (1.0 - self._a) * clean
         self._y = y
-        if self._rng is not None and self._sigma.any():
-            return y + self._rng.standard_normal(clean.shape) * self._sigma
+        k = self._k
+        self._k += 1
+        if self._keys is not None and self._sigma.any():
+            if self._keys.shape[0] != clean.shape[0]:
+                raise ValueError(f"{self._keys.shape[0]} noise keys for {clean.shape[0]} craft")
+            return y + sensor_noise(self._keys, np.full(clean.shape[0], k, dtype=np.int64), self._sigma)
         return y.copy()

@@ -19,8 +19,9 @@ Randomness: each craft row owns a ``numpy.random.Generator`` (the single env's `
 or the vector env's per-sub-env generators). A reset of row i draws, in this order, from its
 generator only: the randomised episode conditions, the sea realisation, the sensor-noise key.
 So a row's episode depends only on its own seed, never on the batch around it. Sensor noise is
-counter-based (a hash of the row's key, the step index and the channel), so it needs no generator
-calls per step and is identical in every batch layout.
+counter-based (:mod:`hydrofoil_env.craft.sensor_noise`, the one model ``simulate`` uses too: a hash
+of the row's key, the step index and the channel), so it needs no generator calls per step and is
+identical in every batch layout.
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ from ..craft.layout import (
 )
 from ..craft.model import P_MASS, P_SENSOR_LAG, CraftModel, build_model
 from ..craft.params import CraftParams, SensorParams, ref70, ref70_canard
+from ..craft.sensor_noise import draw_noise_keys, sensor_noise
 from ..sea.factory import make_sea
 from ..sim.core import advance_final, evaluate
 from ..sim.state import CoreState
@@ -64,7 +66,6 @@ from .config import (  # noqa: F401 - re-exported
     make_config,
     merge_options,
 )
-from .noise import counter_normal  # noqa: F401 - re-exported
 from .rewards import weight_vector
 from .sea_batch import SeaBatch  # noqa: F401 - re-exported
 from .step_kernel import (  # noqa: F401  (the thresholds are part of this module's interface)
@@ -199,7 +200,7 @@ class Batch:
         if not self.cfg.sensor_noise:
             return self._no_noise
         at = self.steps[rows] if steps is None else steps
-        return counter_normal(self.noise_key[rows], at, N_SENS) * self.noise_rms
+        return sensor_noise(self.noise_key[rows], at, self.noise_rms)
 
     def _post(self, rows, diag, x, aux, u, u_prev, t, bad, reset):
         """Run :func:`~hydrofoil_env.envs.step_kernel.post_step` on the given rows (all: ``slice(None)``)."""
@@ -226,7 +227,7 @@ class Batch:
             ep = draw_episode(self.cfg, ep_cfg, rng)
             tr, h_bow = self.trim_at(ep.speed)
             sea = self._make_sea(ep, rng)
-            self.noise_key[i] = np.uint64(rng.integers(0, 2**63 - 1, dtype=np.int64))
+            self.noise_key[i] = draw_noise_keys(rng, 1)[0]
             self.x[i] = tr.state.x[0]
             self.aux[i] = tr.state.aux[0]
             self.u[i] = tr.command

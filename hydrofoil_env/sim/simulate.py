@@ -33,6 +33,7 @@ from ..craft.layout import (
 )
 from ..craft.model import S_Y, CraftModel, build_model
 from ..craft.params import CraftParams
+from ..craft.sensor_noise import draw_noise_keys
 from ..craft.sensors import SensorFilter, sensor_index
 from ..sea.core_view import SeaView
 from ..validation import check_choice, check_range
@@ -143,10 +144,29 @@ def _resolve_sea(sea: object, t_end: float) -> SeaView:
     raise ValueError(f"sea must be a SeaView or have core_view()/core_view_until(), got {type(sea).__name__}")
 
 
+def _noise_keys(rng: np.random.Generator | None, noise_key: int | np.ndarray | None, n: int) -> np.ndarray | None:
+    """(n,) uint64 sensor-noise keys from ``rng`` or ``noise_key`` (validated), or None (no noise)."""
+    if noise_key is None:
+        if rng is None:
+            return None
+        if not isinstance(rng, np.random.Generator):
+            raise ValueError(f"rng must be a numpy.random.Generator or None, got {type(rng).__name__}")
+        return draw_noise_keys(rng, n)
+    if rng is not None:
+        raise ValueError("give rng or noise_key, not both")
+    k = np.asarray(noise_key)
+    if k.dtype.kind not in "iu" or k.ndim > 1 or (k.ndim == 1 and k.shape[0] != n):
+        raise ValueError(f"noise_key must be an integer or {n} integers (one per craft), got {noise_key!r}")
+    if (k < 0).any():
+        raise ValueError(f"noise_key must be in [0, 2^64), got {noise_key!r}")
+    return np.broadcast_to(k.astype(np.uint64), (n,)).copy()
+
+
 def simulate(craft: CraftParams | CraftModel, sea: object, command: np.ndarray | CommandFn | None,
              duration: float, dt: float = PHYSICS_DT, *, initial: CoreState | TrimResult | None = None,
              t0: float = 0.0, control_dt: float | None = None, rng: np.random.Generator | None = None,
-             parallel: bool | None = None, sea_sampling: str = "step") -> Trajectory:
+             noise_key: int | np.ndarray | None = None, parallel: bool | None = None,
+             sea_sampling: str = "step") -> Trajectory:
     """Fly n craft through a sea and record everything.
 
     Args:
@@ -161,7 +181,11 @@ def simulate(craft: CraftParams | CraftModel, sea: object, command: np.ndarray |
         initial: Start state (n = 1 broadcast to the sea's n); default: trim at design speed/depth.
         t0: Start time [s].
         control_dt: Controller period [s] for a callable command (default ``dt``; rounded to steps).
-        rng: Seeded generator for sensor noise (``None`` = no noise).
+        rng: Seeded generator the rows' sensor-noise keys are drawn from (one draw per craft, as the
+            environment draws its key at a reset); ``None`` and no ``noise_key`` = no noise.
+        noise_key: The rows' sensor-noise keys instead of ``rng``: an int for all craft or (n,) ints
+            in [0, 2^64) (the environment's ``batch.noise_key`` reproduces its noise exactly; the
+            noise model is :mod:`~hydrofoil_env.craft.sensor_noise`, sample k = the k-th measurement).
         parallel: Passed to :func:`~hydrofoil_env.sim.core.advance`.
         sea_sampling: ``"step"`` (default: the sea sampled once per RK4 step and held, 4x fewer sea
             samples in the integration; the paper case differs from ``"stage"`` by < 0.1 % of the RMS
@@ -203,7 +227,7 @@ def simulate(craft: CraftParams | CraftModel, sea: object, command: np.ndarray |
     auxs = np.empty((n, T, lay.n_aux))
     diags = np.empty((n, T, lay.n_diag))
     cmds = np.empty((n, T, N_CMD))
-    filt = SensorFilter(model, rng, dt)
+    filt = SensorFilter(model, _noise_keys(rng, noise_key, n), dt)
     measured = np.empty((n, T, N_SENS))
 
     u_last = validate_command(tr.command if tr is not None else np.array([0, 0, 0, 0, 0.5]), n)

@@ -182,3 +182,15 @@ def test_one_rule_picks_the_acs_in_every_face():
     env = gym.make("hydrofoil_env/Seakeeping-v0", craft=heavier, control="residual")
     assert env.unwrapped._batch.acs_p == design_acs(big)
     assert AcsPolicy(ref70()).params == acs_params(ref)
+
+
+def test_ref70_with_noisy_sensors_is_ref70():
+    """Sensor noise and lag do not change which gains REF-70 flies; a moved bow sensor does."""
+    from hydrofoil_env.control.design import is_ref70
+    from hydrofoil_env.craft.model import build_model
+    from hydrofoil_env.craft.params import SensorParams, ref70
+
+    noisy = ref70(sensors=SensorParams(height_noise=0.025, gyro_noise=1e-3, speed_noise=0.05, lag=0.02))
+    assert is_ref70(noisy) and is_ref70(build_model(noisy))
+    moved = ref70(sensors=SensorParams(bow_sensor=(11.0, 0.0, 0.0)))
+    assert not is_ref70(moved) and not is_ref70(build_model(moved))

@@ -152,12 +152,14 @@ def test_sensor_noise_is_seeded_and_lagged():
     p = dataclasses.replace(p, sensors=dataclasses.replace(p.sensors, height_noise=0.03, lag=0.1))
     m = build_model(p)
     clean = np.zeros((2, 11))
-    a = SensorFilter(m, np.random.default_rng(1), 0.01)
-    b = SensorFilter(m, np.random.default_rng(1), 0.01)
+    keys = np.array([3, 4], dtype=np.uint64)
+    a = SensorFilter(m, keys, 0.01)
+    b = SensorFilter(m, keys, 0.01)
     ya = np.array([a(clean + 1.0)[:, 9] for _ in range(200)])
     yb = np.array([b(clean + 1.0)[:, 9] for _ in range(200)])
     assert np.array_equal(ya, yb)
     assert ya.std() > 0.01
+    assert not np.array_equal(ya[:, 0], ya[:, 1])  # rows have their own keys
     c = SensorFilter(m, None, 0.01)
     c(clean)
     y = c(clean + 1.0)

@@ -135,3 +135,30 @@ def test_env_and_evaluator_end_a_crashing_flight_alike():
     assert k_crash is not None and cause == cause_env
     # the env checks at agent steps (every 2nd recorded instant): the record can see it one physics step earlier
     assert t_env - 0.05 < traj.t[k_crash] <= t_env
+
+
+def test_env_sensor_noise_is_the_simulate_noise():
+    """One sensor model: the env's noisy measurements (sensor_noise=True) are the ones ``simulate``
+    draws for the same key, bit for bit, and the flights through them are identical."""
+    n_steps = 100
+    env = make(control="residual", sensor_noise=True)
+    env.reset(seed=4)
+    b = env.unwrapped.batch
+    assert b.noise_rms.any()
+    view = b.sea.view
+    tr, h_set = b.trim_at(b.v_set[0])
+    meas, xs = [b.measured[0].copy()], []
+    for _ in range(n_steps):
+        env.step(np.zeros(4, np.float32))
+        meas.append(b.measured[0].copy())
+        xs.append(b.x[0].copy())
+    traj = simulate(b.model, view, _acs(b.model, tr, h_set), duration=n_steps * 0.05, initial=tr, control_dt=0.05,
+                    sea_sampling=b.cfg.sea_sampling, noise_key=b.noise_key[:1])
+    every = b.cfg.n_substeps
+    sim_meas = traj.measured[0, ::every]
+    assert np.array_equal(np.array(meas), sim_meas)
+    assert (sim_meas != traj.sensors[0, ::every]).any()  # the noise is there
+    assert np.array_equal(np.array(xs), traj.x[0, every::every])
+    other = simulate(b.model, view, _acs(b.model, tr, h_set), duration=1.0, initial=tr, control_dt=0.05,
+                     sea_sampling=b.cfg.sea_sampling, noise_key=int(b.noise_key[0]) + 1)
+    assert not np.array_equal(other.measured[0, ::every], sim_meas[:other.measured.shape[1] // every + 1])

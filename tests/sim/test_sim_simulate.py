@@ -127,3 +127,27 @@ def test_simulate_accepts_sea_objects(model, trimmed):
                                depth=1.9, n=1)
     traj = simulate(model, sn, None, 2.0, 0.01, initial=trimmed)
     assert np.isfinite(traj.x).all() and traj.foil_depth.std() > 0.01
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(rng=np.random.default_rng(1), noise_key=3), "rng or noise_key"),
+    (dict(noise_key=-1), r"\[0, 2\^64\)"),
+    (dict(noise_key=[1, 2, 3]), "one per craft"),
+    (dict(noise_key=1.5), "integer"),
+    (dict(rng=7), "Generator"),
+])
+def test_noise_key_is_validated(model, trimmed, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        simulate(model, calm_view(1), None, 0.1, 0.01, initial=trimmed, **kwargs)
+
+
+def test_rng_and_its_keys_give_the_same_noise(trimmed):
+    """``rng`` draws one key per craft (as the env does at a reset): the same flight as those keys."""
+    from hydrofoil_env.craft.sensor_noise import draw_noise_keys
+
+    p = ref70()
+    m = build_model(dataclasses.replace(p, sensors=dataclasses.replace(p.sensors, height_noise=0.03)))
+    a = simulate(m, calm_view(2), None, 0.5, 0.01, initial=trimmed, rng=np.random.default_rng(9))
+    b = simulate(m, calm_view(2), None, 0.5, 0.01, initial=trimmed,
+                 noise_key=draw_noise_keys(np.random.default_rng(9), 2))
+    assert np.array_equal(a.measured, b.measured) and not np.array_equal(a.measured[0], a.measured[1])
