@@ -15,6 +15,7 @@ from baselines.sweep import CellFailure, SweepInterrupted
 from hydrofoil_env.cli.options import DEFAULT_WARMUP_S, check_env_range, craft_file_sha256, resolve_craft_arg
 from hydrofoil_env.cli.options import warmup_s as resolve_warmup
 from hydrofoil_env.craft.craft_file import SHIPPED
+from hydrofoil_env.sea.core_view import SEA_RAMP_S
 from hydrofoil_env.sea.spectra import SPECTRA
 from hydrofoil_env.sim.core import PHYSICS_DT, SEA_SAMPLINGS
 from hydrofoil_env.validation import check_choice, check_int, check_range
@@ -32,7 +33,8 @@ CELL_KEYS = ("controller", "sea_state", "heading_deg", "seed")
 RUN_END_KEYS = ("broaches", "hull_contacts", "terminated", "terminated_at_s", "termination_cause", "foilborne_s")
 
 
-EVAL_DEFAULTS: dict[str, Any] = {"dt": PHYSICS_DT, "control_dt": 0.05, "n_components": 200, "sea_sampling": "step"}
+EVAL_DEFAULTS: dict[str, Any] = {"dt": PHYSICS_DT, "control_dt": 0.05, "n_components": 200, "sea_sampling": "step",
+                                  "sea_ramp_s": SEA_RAMP_S}
 """The evaluator's simulation settings, used when no model (or a model without metadata) sets them."""
 
 

@@ -64,6 +64,7 @@ from hydrofoil_env.cli.paths import check_output_dir, check_output_file, usage_e
 from hydrofoil_env.constants import DEG, FOOT, KNOT
 from hydrofoil_env.control.acs import TUNINGS
 from hydrofoil_env.craft.craft_file import CraftFileError
+from hydrofoil_env.sea.core_view import SEA_RAMP_S
 from hydrofoil_env.sea.sea_states import sea_state_names
 from hydrofoil_env.sea.spectra import SPECTRA
 from hydrofoil_env.sim.core import PHYSICS_DT, SEA_SAMPLINGS
@@ -115,6 +116,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"speed(s) [kn], {range_text('speed_kn')} (where the craft trims foilborne)")
     p.add_argument("--duration-s", type=float, default=600.0, help="flight time [s]")
     p.add_argument("--warmup-s", type=float, default=None, help=warmup_help())
+    p.add_argument("--sea-ramp-s", type=float, default=SEA_RAMP_S,
+                   help=f"ramp the sea in from calm over this time [s], 0-600 (default {SEA_RAMP_S:g}; 0 = full sea "
+                        "from t = 0)")
     p.add_argument("--dt", type=float, default=None,
                    help=f"physics step [s] (default: a model's, else {PHYSICS_DT:g})")
     p.add_argument("--control-dt-s", type=float, default=None,
@@ -187,6 +191,7 @@ def _validate(args: argparse.Namespace) -> None:
             raise ValueError(f"--{name} must be in [{lo:g}, {hi:g}] {unit}, got {v}")
 
     finite("duration-s", args.duration_s, 1.0, 1e5, "s")
+    finite("sea-ramp-s", getattr(args, "sea_ramp_s", SEA_RAMP_S), 0.0, 600.0, "s")
     args.warmup_s = warmup_s(args.warmup_s, args.duration_s)
     for key in ("dt", "control_dt_s", "n_components"):
         v = getattr(args, key)
@@ -242,7 +247,7 @@ def _grid(args: argparse.Namespace) -> list[dict[str, Any]]:
             seed=args.seed, acs_tuning=o["acs_tuning"], warmup=warmup, n_components=o["n_components"],
             turn_rate=None if args.turn_rate_dps is None else args.turn_rate_dps * DEG, turn_start=args.turn_start_s,
             sb3_control=o["sb3_control"] or "direct", sea_sampling=o["sea_sampling"],
-            residual_scale=o["residual_scale"],
+            residual_scale=o["residual_scale"], sea_ramp_s=getattr(args, "sea_ramp_s", SEA_RAMP_S),
         )
         if getattr(args, "craft", None) is not None:  # only when asked: the default cells are unchanged
             kw["craft"] = getattr(args, "craft_params", None) or resolve_craft_arg(args.craft)

@@ -9,8 +9,10 @@ with :func:`hydrofoil_env.sim.simulate` and reduces the trajectory to the metric
 Timing: the ACS runs at a fixed 20 Hz (``control_dt = 0.05 s``), the environment's default agent
 rate, so the environment's residual mode with a zero action reproduces ``--controller acs``.
 
+Each run starts at calm-water trim with the sea ramped in over ``sea_ramp_s`` (default 5 s,
+:data:`~hydrofoil_env.sea.core_view.SEA_RAMP_S`, as the env's episodes), so no run is decided at t = 0.
 Statistics are taken from ``warmup`` to the end of foilborne flight (default warm-up 10 s, so the start from calm
-trim does not enter). Peak frequencies are those of the Welch spectra (60 s Hann segments) of the
+trim and the ramp do not enter). Peak frequencies are those of the Welch spectra (60 s Hann segments) of the
 recorded series, i.e. in the encounter domain.
 
 A run ends where the Gymnasium environment would end the episode: the one crash rule of
@@ -43,6 +45,7 @@ from hydrofoil_env.control.design import acs_for_craft, designed_gains
 from hydrofoil_env.craft.model import P_MASS, CraftModel, build_model
 from hydrofoil_env.craft.params import CraftParams, ref70
 from hydrofoil_env.craft.sensors import sensor_index, surface_under_bow_sensor
+from hydrofoil_env.sea.core_view import SEA_RAMP_S
 from hydrofoil_env.sea.factory import GENERATORS, make_sea, make_spectrum_from_selectors
 from hydrofoil_env.sim.core import PHYSICS_DT, SEA_SAMPLINGS
 from hydrofoil_env.sim.simulate import Trajectory, simulate
@@ -187,7 +190,7 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
              turn_start: float = 10.0, warmup: float = 10.0, craft: CraftParams | CraftModel | None = None,
              n_components: int = 200, sensor_noise_seed: bool = True, sb3_control: str = "direct",
              residual_scale: float = 0.25, acs: AcsParams | None = None,
-             sea_sampling: str = "step") -> EvalResult:
+             sea_sampling: str = "step", sea_ramp_s: float = SEA_RAMP_S) -> EvalResult:
     """Fly one controller through one sea and measure it (all arguments SI).
 
     Args:
@@ -221,6 +224,9 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
         acs: Explicit ACS parameters (replace ``acs_tuning``; for design studies).
         sea_sampling: How often the sea is sampled (:data:`hydrofoil_env.sim.core.SEA_SAMPLINGS`:
             ``"step"`` every RK4 step, ``"stage"`` every RK4 stage, ``"call"`` once per controller period).
+        sea_ramp_s: The sea grows from calm to full over this many seconds from t = 0
+            (:data:`~hydrofoil_env.sea.core_view.SEA_RAMP_S`, as the env's episodes; 0 = the full sea
+            from the start, the craft at calm-water trim).
 
     A saved model is checked against its metadata first (:mod:`baselines.policy_io`; nothing is
     unpickled before): a file that is not a model is a ``ValueError``, and settings here that differ
@@ -242,6 +248,7 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
     check_range("speed", speed, 5.0, 30.0, unit="m/s")
     check_range("heading", heading, -2 * math.pi, 2 * math.pi, unit="rad")
     check_range("warmup", warmup, 0.0, duration, unit="s")
+    check_range("sea_ramp_s", sea_ramp_s, 0.0, 600.0, unit="s")
     if not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
     steps = control_dt / dt
@@ -301,7 +308,7 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
 
     cmd_arg = None if controller == "none" else command
     trj = simulate(model, sea_obj, cmd_arg, duration, dt, initial=tr, control_dt=control_dt,
-                   rng=noise_rng if sensor_noise_seed else None, sea_sampling=sea_sampling)
+                   rng=noise_rng if sensor_noise_seed else None, sea_sampling=sea_sampling, sea_ramp_s=sea_ramp_s)
     h_set = getattr(policy, "bow_height", None)
     if h_set is None:
         from .acs_policy import trim_bow_height
@@ -333,6 +340,7 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
         "control_dt_s": control_dt,
         "n_components": n_components if sea == "spectral" else None,
         "sea_sampling": sea_sampling,
+        "sea_ramp_s": float(sea_ramp_s),
     }
     if turn_rate is not None:
         k1 = int(round(turn_start / dt))

@@ -16,7 +16,7 @@ import numpy as np
 from numba import njit
 
 from ..constants import G
-from ..sea.core_view import MODE_COMPONENTS, sea_at
+from ..sea.core_view import MODE_COMPONENTS, ramp_factor, sea_at
 from ..sea.spectral import components_line_row_attached, line_constants, shift_phasors
 from ..sea.spectral import components_point_fast_row as _fast_row
 from .model import (
@@ -43,12 +43,20 @@ LINE_MIN_POINTS = 3
 def sea_point(s, i, t, x, y, z, dx_b, dy_b):
     """:func:`sea_at` on a :class:`SeaView` NamedTuple: (zeta_up, v_n, v_e, v_d) (reference path)."""
     return sea_at(s.mode, s.amp, s.omega, s.kx, s.ky, s.phase, s.table, s.t0, s.dt, s.delay0, s.cdx, s.cdy,
-                  s.chi_cos, s.chi_sin, s.k_c, s.s0, i, t, x, y, z, dx_b, dy_b)
+                  s.chi_cos, s.chi_sin, s.k_c, s.s0, s.ramp_on, s.ramp_s, i, t, x, y, z, dx_b, dy_b)
 
 
 @njit(inline="always")
 def sea_sample(s, i, t, x, y, z, dx_b, dy_b):
-    """The same arithmetic as :func:`sea_at`, inlined into the derivative (hot path).
+    """The same arithmetic as :func:`sea_at` (ramp-in included), inlined into the derivative (hot path)."""
+    f_r = ramp_factor(t, s.ramp_on, s.ramp_s)
+    zeta, vn, ve, vd = _sea_sample_now(s, i, t, x, y, z, dx_b, dy_b)
+    return f_r * zeta, f_r * vn, f_r * ve, f_r * vd
+
+
+@njit(inline="always")
+def _sea_sample_now(s, i, t, x, y, z, dx_b, dy_b):
+    """:func:`sea_sample` before the ramp-in factor.
 
     ``sea_at`` slices the (n, N) arrays per call (``amp[i]``), which costs ~0.3 us per point in
     calm water when it is not inlined; this copy indexes them in place. With N >= 8 components it
@@ -303,6 +311,22 @@ def fill_line(sea, i, L, lines, pre, scr, c, buf, dz_att, zeta_only):
     components_line_row_attached(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, i, c[18], p0x, p0y, p0z, sx, sy, sz,
                                  pre, c[20], scr, buf, lines.rows[L, 1:1 + m], lines.att[L, 1:1 + m], dz_att,
                                  zeta_only)
+    f_r = ramp_factor(c[18], sea.ramp_on, sea.ramp_s)
+    if f_r != 1.0:  # the ramp-in: the row's points and the attached points it filled (empty before)
+        for a in range(m):
+            _ramp_row(buf, lines.rows[L, 1 + a], f_r)
+            if lines.att[L, 1 + a] >= 0:
+                _ramp_row(buf, lines.att[L, 1 + a], f_r)
+
+
+@njit(inline="always")
+def _ramp_row(buf, r, f_r):
+    """Scale buffer row r by the ramp-in factor: all of it if filled (flag 1), the elevation if zeta-only (2)."""
+    if buf[r, 4] == 1.0:
+        for q in range(4):
+            buf[r, q] *= f_r
+    elif buf[r, 4] == 2.0:
+        buf[r, 0] *= f_r
 
 
 @njit(cache=True, nogil=True)
@@ -348,6 +372,7 @@ def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx,
     nt = strut.shape[0]
     shifted = False
     dz_att = 0.0
+    f_r = ramp_factor(ctx[18] if held else cn[18], sea.ramp_on, sea.ramp_s)  # one sample time per call
     for j in range(ns + nt + hull.shape[0]):
         if buf[j, 4] != 0.0:
             continue
@@ -387,7 +412,8 @@ def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx,
                 ts = cn[18]
             if fast:
                 zeta, vn, ve, vd = _fast_row(amp, sea.omega, sea.kx, sea.ky, sea.phase, i, ts, sx, sy, sz)
-            else:
+                zeta, vn, ve, vd = f_r * zeta, f_r * vn, f_r * ve, f_r * vd
+            else:  # (sea_sample applies the ramp itself)
                 zeta, vn, ve, vd = sea_sample(sea, i, ts, sx, sy, sz, rx, ry)
         buf[j, 0] = zeta
         buf[j, 1] = vn

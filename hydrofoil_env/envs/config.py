@@ -10,6 +10,7 @@ import numpy as np
 
 from ..constants import DEG, deg_to_rad, ft_to_m, kn_to_mps
 from ..craft.params import CraftParams
+from ..sea.core_view import SEA_RAMP_S
 from ..sea.factory import GENERATORS, make_spectrum_from_selectors
 from ..sea.spectra import SPECTRA, WaveSpectrum
 from ..sim.core import PHYSICS_DT, SEA_SAMPLINGS
@@ -143,6 +144,7 @@ class EnvConfig:
     n_components: int
     acs_tuning: str
     sea_sampling: str
+    sea_ramp_s: float
 
     @property
     def dt(self) -> float:
@@ -158,7 +160,7 @@ def make_config(*, sea: str = "spectral", spectrum: str = "neumann", sea_state: 
                 craft: str | os.PathLike | CraftParams = "ref70",
                 reward_weights: RewardWeights | dict | None = None, residual_scale: float = 0.25,
                 n_components: int = ENV_COMPONENTS, acs_tuning: str = "default",
-                sea_sampling: str = ENV_SEA_SAMPLING) -> EnvConfig:
+                sea_sampling: str = ENV_SEA_SAMPLING, sea_ramp_s: float = SEA_RAMP_S) -> EnvConfig:
     """Validate the environment keyword arguments (units in the names); see ``HydrofoilEnv``.
 
     Raises:
@@ -184,6 +186,7 @@ def make_config(*, sea: str = "spectral", spectrum: str = "neumann", sea_state: 
     if not isinstance(acs_tuning, str):
         raise ValueError(f"acs_tuning must be a string, got {acs_tuning!r}")
     check_choice("sea_sampling", sea_sampling, SEA_SAMPLINGS)
+    sea_ramp_s = check_range("sea_ramp_s", sea_ramp_s, 0.0, 600.0, unit="s")
     given = [k for k, v in (("sea_state", sea_state), ("hs_m", hs_m), ("wind_speed_kn", wind_speed_kn))
              if v is not None]
     if len(given) > 1:
@@ -202,7 +205,7 @@ def make_config(*, sea: str = "spectral", spectrum: str = "neumann", sea_state: 
                      physics_dt=physics_dt, n_substeps=n_sub, max_episode_steps=max_episode_steps,
                      sensor_noise=bool(sensor_noise), craft=craft, reward_weights=make_weights(reward_weights),
                      residual_scale=residual_scale, n_components=n_components, acs_tuning=acs_tuning,
-                     sea_sampling=sea_sampling)
+                     sea_sampling=sea_sampling, sea_ramp_s=sea_ramp_s)
 
 
 def _check_craft(craft: object) -> str | CraftParams:

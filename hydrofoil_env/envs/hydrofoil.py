@@ -148,6 +148,7 @@ class HydrofoilEnv(gym.Env):
     | ``agent_hz``          | float          | 20.0       | agent rate [Hz]; must divide 1 / physics_dt    |
     | ``physics_dt``        | float          | 0.025      | RK4 step [s] (``sim.PHYSICS_DT``)              |
     | ``sea_sampling``      | str            | "call"     | sea per agent step ("call"), RK4 step, stage   |
+    | ``sea_ramp_s``        | float          | 5.0        | sea ramped in from calm over this time [s], 0-600 |
     | ``sensor_noise``      | bool           | False      | seeded sensor noise (``SENSOR_NOISE_RMS``)     |
     | ``craft``             | str, path      | "ref70"    | "ref70", "ref70_canard", .toml file, CraftParams |
     | ``reward_weights``    | dict           | None       | overrides of ``RewardWeights`` fields          |
@@ -165,6 +166,11 @@ class HydrofoilEnv(gym.Env):
     training settings; ``hydrofoil-eval`` and ``simulate`` use 200 components and ``"step"``
     (``n_components=200, sea_sampling="step"`` gives the env their sea model and sampling). The sensors are always
     evaluated with the sea at the agent-step instant.
+
+    Every episode starts at calm-water trim with the sea ramped in over ``sea_ramp_s`` seconds (a
+    smoothstep on every elevation and orbital velocity the craft meets; ``SEA_RAMP_S``, the
+    evaluator's default too), so no episode is decided at t = 0 by a crest or trough it starts in;
+    ``sea_ramp_s=0`` starts in the full sea.
 
     The shaped-noise sea (paper eqs 11-16) is valid on a straight course at constant speed only.
     Sensor noise rms (estimates): bow height 2.5 cm, gyros 0.1 deg, rate gyros 0.05 deg/s,

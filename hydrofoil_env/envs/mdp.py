@@ -146,7 +146,7 @@ class Batch:
 
             self._acs = (acs_reset, acs_command, overtaking_weight)  # functions pickle by reference
             self.acs_p = acs_for_craft(self.model, tuning=cfg.acs_tuning)[0]  # REF-70's gains, or designed
-        self.sea = SeaBatch(cfg.sea, n, cfg.n_components, cfg.physics_dt)
+        self.sea = SeaBatch(cfg.sea, n, cfg.n_components, cfg.physics_dt, cfg.sea_ramp_s)
         tr, _ = self.trim_at(kn_to_mps(40.0))
         self.x = np.repeat(tr.state.x, n, axis=0)
         self.aux = np.repeat(tr.state.aux, n, axis=0)

@@ -23,8 +23,9 @@ class SeaBatch:
     padded with zeros to a common length (padding is never read).
     """
 
-    def __init__(self, generator: str, n: int, n_comp: int, dt: float) -> None:
+    def __init__(self, generator: str, n: int, n_comp: int, dt: float, ramp_s: float = 0.0) -> None:
         self.generator = generator
+        self.ramp_s = float(ramp_s)  # the sea ramp-in of every row from its reset (row time 0) [s]
         self.n = n
         self.dt = dt
         self.table_mode = generator == "shaped_noise"
@@ -44,7 +45,8 @@ class SeaBatch:
     def _make_view(self) -> SeaView:
         r = self._row
         return SeaView(MODE_TABLE if self.table_mode else 0, *self._comp, self._table, r["t0"], self.table_dt,
-                       r["delay0"], r["cdx"], r["cdy"], r["chi_cos"], r["chi_sin"], r["k_c"], r["s0"])
+                       r["delay0"], r["cdx"], r["cdy"], r["chi_cos"], r["chi_sin"], r["k_c"], r["s0"], 0.0,
+                       self.ramp_s)
 
     def set_row(self, i: int, sea: Any, t: float) -> None:
         """Install sea object ``sea`` (n = 1) in row i, valid from simulation time t [s]."""

@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..constants import G
-from .core_view import sea_at
+from .core_view import ramp_factor, sea_at
 
 # Cody-Waite split of pi/2 (Cephes DP1..DP3 for pi/4, doubled): n * _PIO2_1 is exact for |n| < 2^29.
 _PIO2_1 = 2.0 * 7.85398125648498535156e-1
@@ -517,7 +517,7 @@ def components_craft_batch_parallel(amp, omega, kx, ky, phase, t, pts):
 
 @njit(cache=True, nogil=True)
 def sea_points_into(mode, amp, omega, kx, ky, phase, table, t0, dt, delay0, cdx, cdy, chi_cos, chi_sin, k_c, s0,
-                    i, t, pts, offsets_b, zeta_out, vel_out):
+                    ramp_on, ramp_s, i, t, pts, offsets_b, zeta_out, vel_out):
     """:func:`~hydrofoil_env.sea.core_view.sea_at` for all P points of craft ``i`` in one call.
 
     Takes the :class:`SeaView` fields in order (``sea_points_into(*view, i, t, ...)``). Mode 0 uses
@@ -533,11 +533,17 @@ def sea_points_into(mode, amp, omega, kx, ky, phase, table, t0, dt, delay0, cdx,
     """
     if mode == 0:
         components_craft_into(amp[i], omega[i], kx[i], ky[i], phase[i], t, pts, zeta_out, vel_out)
+        f_r = ramp_factor(t, ramp_on, ramp_s)
+        if f_r != 1.0:
+            for p in range(pts.shape[0]):
+                zeta_out[p] *= f_r
+                for c in range(3):
+                    vel_out[p, c] *= f_r
         return
     for p in range(pts.shape[0]):
         z, vn, ve, vd = sea_at(mode, amp, omega, kx, ky, phase, table, t0, dt, delay0, cdx, cdy, chi_cos,
-                               chi_sin, k_c, s0, i, t, pts[p, 0], pts[p, 1], pts[p, 2], offsets_b[p, 0],
-                               offsets_b[p, 1])
+                               chi_sin, k_c, s0, ramp_on, ramp_s, i, t, pts[p, 0], pts[p, 1], pts[p, 2],
+                               offsets_b[p, 0], offsets_b[p, 1])
         zeta_out[p] = z
         vel_out[p, 0] = vn
         vel_out[p, 1] = ve

@@ -35,7 +35,7 @@ from ..craft.model import S_Y, CraftModel, build_model
 from ..craft.params import CraftParams
 from ..craft.sensor_noise import draw_noise_keys
 from ..craft.sensors import SensorFilter, sensor_index
-from ..sea.core_view import SeaView
+from ..sea.core_view import SeaView, with_ramp
 from ..validation import check_choice, check_range
 from .core import PHYSICS_DT, SEA_SAMPLINGS, advance, evaluate, sea_bound
 from .state import CoreState, layout, validate_command, validate_state
@@ -166,7 +166,7 @@ def simulate(craft: CraftParams | CraftModel, sea: object, command: np.ndarray |
              duration: float, dt: float = PHYSICS_DT, *, initial: CoreState | TrimResult | None = None,
              t0: float = 0.0, control_dt: float | None = None, rng: np.random.Generator | None = None,
              noise_key: int | np.ndarray | None = None, parallel: bool | None = None,
-             sea_sampling: str = "step") -> Trajectory:
+             sea_sampling: str = "step", sea_ramp_s: float | None = None) -> Trajectory:
     """Fly n craft through a sea and record everything.
 
     Args:
@@ -192,6 +192,9 @@ def simulate(craft: CraftParams | CraftModel, sea: object, command: np.ndarray |
             motions) or ``"stage"`` (exact sea at every RK4 stage, 4th order); see
             :data:`~hydrofoil_env.sim.core.SEA_SAMPLINGS`. The recorded sensors and diagnostics are
             evaluated with the sea at each instant either way.
+        sea_ramp_s: Ramp the sea in from calm over this many seconds from ``t0``
+            (:func:`~hydrofoil_env.sea.core_view.ramp_factor`; 0 = the full sea from the start);
+            ``None`` keeps the ramp of the sea's view (none unless it was given one).
 
     Returns:
         The :class:`Trajectory`.
@@ -203,6 +206,8 @@ def simulate(craft: CraftParams | CraftModel, sea: object, command: np.ndarray |
     t0 = check_range("t0", t0)
     n_steps = int(round(duration / dt))
     view = _resolve_sea(sea, t0 + n_steps * dt + dt)
+    if sea_ramp_s is not None:
+        view = with_ramp(view, sea_ramp_s, t0)
     n = view.amp.shape[0]
     tr = None
     if initial is None:

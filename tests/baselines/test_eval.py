@@ -19,14 +19,15 @@ def sea_runs():
 def test_acs_beats_trim_hold_in_a_fixed_sea(sea_runs):
     acs, none = sea_runs
     a, n = acs.metrics, none.metrics
-    # trim held, the craft cannot fly sea state 4: the keel slams within the 10-s warm-up, so there is no
-    # ride to score (statistics cover foilborne time only); the ACS flies it without a broach or contact
-    assert n["terminated"] and n["termination_cause"] == "hull_slam" and n["terminated_at_s"] < 10.0
-    assert n["foilborne_s"] == n["terminated_at_s"] and n["hull_contacts"] == 0  # the slam is the crash itself
-    assert n["rms_accel_steering_mps2"] is None and n["rms_heave_m"] is None
+    # trim held, the craft cannot fly sea state 4 for long: it crashes (here it capsizes after ~48 s;
+    # without the 5-s sea ramp-in it slammed at 5 s, a start inside a crest); statistics cover its
+    # foilborne time only. The ACS flies the whole minute without a broach or contact, and smoother.
+    assert n["terminated"] and n["termination_cause"] in ("capsize", "hull_slam") and n["terminated_at_s"] < 60.0
+    assert n["foilborne_s"] == n["terminated_at_s"]
     assert not a["terminated"] and a["termination_cause"] is None and a["foilborne_s"] == pytest.approx(60.0)
     assert a["hull_contacts"] == 0 and a["broaches"] == 0
     assert a["rms_heave_m"] < 0.15 and a["rms_accel_steering_mps2"] < 1.5
+    assert a["rms_heave_m"] < 0.5 * n["rms_heave_m"] and a["rms_accel_steering_mps2"] < n["rms_accel_steering_mps2"]
 
 
 def test_metrics_have_every_key(sea_runs):

@@ -98,7 +98,7 @@ def test_shaped_noise_streams_and_matches_simulate():
     view = sea_copy.core_view_until(n_steps * 0.05 + 0.1, t_start=0.0)  # the whole episode in one table
     every = b.cfg.n_substeps
     traj = simulate(b.model, view, acs, duration=n_steps * 0.05, dt=b.cfg.physics_dt, initial=tr, control_dt=0.05,
-                    sea_sampling=b.cfg.sea_sampling)
+                    sea_sampling=b.cfg.sea_sampling, sea_ramp_s=b.cfg.sea_ramp_s)  # the episode's ramp-in
     xs = np.array(xs)
     sim = traj.x[0, every::every]
     # bit-identical up to the first table extension (10 s); after it the streamed table has a later
