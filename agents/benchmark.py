@@ -70,6 +70,7 @@ from hydrofoil_env.cli.options import (
 )
 from hydrofoil_env.cli.paths import check_output_dir, check_output_file, usage_error
 from hydrofoil_env.craft.craft_file import CraftFileError
+from hydrofoil_env.sea.core_view import SEA_RAMP_S
 from hydrofoil_env.sea.sea_states import sea_state_names
 from hydrofoil_env.sea.spectra import SPECTRA
 from hydrofoil_env.sim.core import PHYSICS_DT, SEA_SAMPLINGS
@@ -134,6 +135,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--sea-sampling", default=None, choices=list(SEA_SAMPLINGS),
                    help="sea sampled every RK4 stage, step, or once per controller call (default: the model's, "
                         "else step)")
+    p.add_argument("--sea-ramp-s", type=float, default=None,
+                   help=f"ramp the sea in from calm over this time [s], 0-600 (default {SEA_RAMP_S:g})")
     p.add_argument("--speed-kn", type=float, default=40.0, help=f"speed [kn], {range_text('speed_kn')}")
     add_craft_arg(p)
     p.add_argument("--json", default=None,
@@ -170,7 +173,7 @@ def main(argv: list[str] | None = None) -> int:
                            duration_s=args.duration_s, sea=args.sea, speed_kn=args.speed_kn, warmup_s=args.warmup_s,
                            controllers=args.controllers, control=args.control, seed_base=args.seed_base,
                            spectrum=args.spectrum, dt=args.dt, n_components=args.n_components,
-                           sea_sampling=args.sea_sampling, craft=args.craft)
+                           sea_sampling=args.sea_sampling, craft=args.craft, sea_ramp_s=args.sea_ramp_s)
         map_fn = sweep_map(args, progress=not args.no_progress, desc="hydrofoil-benchmark")
         check_outputs(args)
     except CraftFileError as exc:  # one line naming the file, the key, its unit and range

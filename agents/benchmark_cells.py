@@ -71,7 +71,8 @@ def make_cells(*, model: str | None, sea_states: Iterable[int | str], headings: 
                warmup_s: float | None = DEFAULT_WARMUP_S, controllers: Iterable[str] = CONTROLLERS,
                control: str | None = None, seed_base: int = 0, spectrum: str = "neumann",
                dt: float | None = None, n_components: int | None = None,
-               sea_sampling: str | None = None, craft: str | None = None) -> list[dict[str, Any]]:
+               sea_sampling: str | None = None, craft: str | None = None,
+               sea_ramp_s: float | None = None) -> list[dict[str, Any]]:
     """The benchmark grid as a list of JSON-able cells (sea state x heading x controller x seed).
 
     ``warmup_s`` None: the CLI default, min(10 s, duration / 5) (:func:`hydrofoil_env.cli.options.warmup_s`).
@@ -99,6 +100,8 @@ def make_cells(*, model: str | None, sea_states: Iterable[int | str], headings: 
         check_int("--n-components", n_components, 1, 5000)
     if sea_sampling is not None:
         check_choice("--sea-sampling", sea_sampling, SEA_SAMPLINGS)
+    if sea_ramp_s is not None:
+        check_range("--sea-ramp-s", sea_ramp_s, 0.0, 600.0, unit="s")
     controllers = list(controllers)
     for c in controllers:
         check_choice("--controllers", c, CONTROLLERS)
@@ -119,7 +122,8 @@ def make_cells(*, model: str | None, sea_states: Iterable[int | str], headings: 
         settings = model_settings(model, control)
         info = settings.pop("policy_info")
         fly = {k: settings.pop(k) for k in EVAL_DEFAULTS}
-    given = {"dt": dt, "n_components": n_components, "sea_sampling": sea_sampling}
+    given = {"dt": dt, "n_components": n_components, "sea_sampling": sea_sampling,
+             "sea_ramp_s": None if sea_ramp_s is None else float(sea_ramp_s)}
     fly.update({k: v for k, v in given.items() if v is not None})
     steps = fly["control_dt"] / fly["dt"]
     if abs(steps - round(steps)) > 1e-9 or round(steps) < 1:

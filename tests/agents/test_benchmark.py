@@ -134,6 +134,7 @@ def test_cells_are_picklable_and_cached(model_path, tmp_path, monkeypatch):
     (["--controllers", "acs", "acs"], "--controllers"),
     (["--sea", "calm"], "--sea"),
     (["--speed-kn", "60"], "--speed-kn"),
+    (["--sea-ramp-s", "-1"], "--sea-ramp-s"),
     (["--model", "/no/such/model.zip"], "--model"),
 ])
 def test_bad_arguments_name_the_parameter(model_path, capsys, argv, needle):

@@ -25,3 +25,15 @@ def test_sb3_control_reaches_the_evaluator():
     for mode in ("direct", "residual"):
         args = build_parser().parse_args(["--controller", "some/model.zip", "--sb3-control", mode])
         assert {kw["sb3_control"] for kw in _grid(args)} == {mode}
+
+
+@pytest.mark.parametrize("ramp", [-1.0, 601.0, float("nan")])
+def test_sea_ramp_out_of_range_names_it(ramp, capsys):
+    from baselines.cli_eval import main
+
+    with pytest.raises(ValueError, match="sea_ramp_s"):
+        evaluate(sea="calm", duration=10.0, sea_ramp_s=ramp)
+    with pytest.raises(SystemExit) as exc:
+        main(["--sea", "calm", "--duration-s", "10", "--sea-ramp-s", str(ramp), "--no-progress"])
+    assert exc.value.code == 2
+    assert "--sea-ramp-s" in capsys.readouterr().err
