@@ -28,6 +28,7 @@ from ..constants import DEG, FOOT, KNOT
 from ..sea.factory import make_sea, make_spectrum_from_selectors
 from ..sea.sea_states import sea_state_names
 from ..sea.spectra import SPECTRA
+from ..sea.spectral import BINNINGS
 from .interrupt import exit_code, sigterm_raises
 from .options import HelpFormatter, check_env_range, range_text
 from .paths import check_output_file, usage_error
@@ -61,6 +62,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=1, help="random seed")
     p.add_argument("--depth-m", type=float, default=1.9, help="depth of the orbital velocity below the point [m]")
     p.add_argument("--n-components", type=int, default=200, help="components of the spectral sea")
+    p.add_argument("--spectral-binning", default="encounter", choices=list(BINNINGS),
+                   help="frequency bins of the spectral sea: dense in encounter frequency at --speed-kn and "
+                   "--heading-deg (default), or the earlier earth-frame equal_energy / equal_width bins")
     p.add_argument("--json", default=None, help="write results as JSON here (parent folders are created)")
     p.add_argument("--csv", default=None, help="write t_s,elevation_m,u_mps,w_mps here")
     p.add_argument("--plot", default=None, help="write the target vs realised spectrum PNG here (Fig 5)")
@@ -136,7 +140,8 @@ def run(args: argparse.Namespace) -> dict:
         spectrum = make_spectrum_from_selectors(args.spectrum, sea_state=args.sea_state, hs=args.hs_m,
                                                 wind_speed=wind, tp=args.tp_s)
         sea = make_sea(args.generator, rng=rng, speed=speed, heading=heading, spectrum=spectrum,
-                       dt=args.dt, depth=args.depth_m, n_components=args.n_components)
+                       dt=args.dt, depth=args.depth_m, n_components=args.n_components,
+                       spectral_binning=args.spectral_binning)
         if args.generator == "shaped_noise":
             series = sea.generate(args.duration_s)
         else:
@@ -144,6 +149,9 @@ def run(args: argparse.Namespace) -> dict:
         series = _first_craft(series, args.duration_s, args.dt)
         check = random_sea_check(series, spectrum, speed=speed, heading=heading, dt=args.dt)
         welch = check.pop("welch", None)
+        if args.generator == "spectral":
+            result["spectral_binning"] = args.spectral_binning
+            result["n_components"] = args.n_components
         result.update(
             spectrum=spectrum.kind,
             sea_state=args.sea_state if (args.hs_m is None and args.wind_speed_kn is None) else None,
@@ -172,6 +180,7 @@ def _table(result: dict) -> str:
         ("m0 realised [m^2]", result["m0_realised_m2"]),
         ("variance error [%]", result["variance_error_pct"]),
         ("PSD max |error| over band [dB]", result.get("psd_max_error_db")),
+        ("PSD max |error|, 0.03 Hz bands [dB]", result.get("psd_max_error_db_fine")),
         ("90 % energy band [Hz]", "{:.3f} - {:.3f}".format(*result["band_hz"])),
     ]
     if result.get("w_vs_elevation_phase_deg"):

@@ -47,13 +47,15 @@ def make_sea(
     n: int = 1,
     n_components: int = 200,
     spreading_s: float | None = None,
+    spectral_binning: str = "encounter",
 ):
     """Construct a sea generator for ``n`` craft.
 
     Args:
         generator: One of ``GENERATORS``.
         rng: Source of all randomness.
-        speed: Craft speed [m/s] (used by the shaped-noise sea; the earth-frame seas ignore it).
+        speed: Craft speed [m/s] (the shaped-noise sea's speed, and the design speed of the spectral
+            sea's encounter-frequency bins; the regular and calm seas ignore it).
         heading: Wave heading relative to the course [rad], 0 = head sea.
         spectrum: Wave spectrum (random generators).
         wave_height: Regular wave height trough to crest [m].
@@ -63,6 +65,8 @@ def make_sea(
         n: Number of craft.
         n_components: Components of the spectral sea.
         spreading_s: cos-2s spreading exponent of the spectral sea (None: long-crested).
+        spectral_binning: Frequency bins of the spectral sea (:data:`~hydrofoil_env.sea.spectral.BINNINGS`):
+            ``"encounter"`` (default) or the earlier ``"equal_energy"`` / ``"equal_width"``.
     """
     check_choice("generator", generator, GENERATORS)
     check_range("speed", speed, 0.0, 40.0, unit="m/s")
@@ -84,8 +88,8 @@ def make_sea(
     if generator == "spectral":
         from .spectral import SpectralSea
 
-        return SpectralSea(spectrum, heading=heading, rng=rng, n=n, n_components=n_components,
-                           spreading_s=spreading_s)
+        return SpectralSea(spectrum, heading=heading, speed=speed, rng=rng, n=n, n_components=n_components,
+                           spreading_s=spreading_s, binning=spectral_binning)
     from .shaped_noise import ShapedNoiseSea
 
     return ShapedNoiseSea(spectrum, speed=speed, heading=heading, rng=rng, dt=dt, depth=depth, n=n)

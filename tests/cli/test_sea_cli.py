@@ -71,3 +71,24 @@ def test_sea_cli_same_seed_same_series(tmp_path):
     ta, tb, tc = (np.loadtxt(p, delimiter=",", skiprows=1) for p in (a, b, c))
     assert np.array_equal(ta, tb)
     assert not np.allclose(ta[:, 1], tc[:, 1])
+
+
+def test_sea_cli_spectral_binnings_and_fine_bands(tmp_path):
+    """The encounter bins have no empty 0.03 Hz band in a head sea; the earlier equal-energy bins do."""
+    fine = {}
+    for binning in ("encounter", "equal_energy"):
+        out = tmp_path / f"{binning}.json"
+        assert main(["--generator", "spectral", "--spectral-binning", binning, "--duration-s", "1800", "--dt", "0.1",
+                     "--seed", "1", "--json", str(out)]) == 0
+        data = json.loads(out.read_text())
+        assert data["spectral_binning"] == binning and data["n_components"] == 200
+        assert data["fine_band_hz"] == 0.03 and len(data["psd_fine_errors_db"]) >= 30
+        fine[binning] = data["psd_max_error_db_fine"]
+    assert fine["encounter"] <= 1.5 < 10.0 < fine["equal_energy"]
+
+
+def test_sea_cli_rejects_an_unknown_binning(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["--generator", "spectral", "--spectral-binning", "log"])
+    assert exc.value.code == 2
+    assert "--spectral-binning" in capsys.readouterr().err

@@ -131,7 +131,7 @@ def test_amplitudes_follow_the_density(upper4, binning):
 
 
 def test_equal_energy_bins_have_equal_energy(upper4):
-    sea = SpectralSea(upper4, heading=0.0, rng=np.random.default_rng(3), n_components=100)
+    sea = SpectralSea(upper4, heading=0.0, rng=np.random.default_rng(3), n_components=100, binning="equal_energy")
     e = 0.5 * sea.amp[0] ** 2
     # one draw per bin: a_i^2 / 2 = S(omega_i) d omega_i scatters around m0 * 0.999 / N
     assert np.median(e) == pytest.approx(0.999 * upper4.m0_closed_form / 100, rel=0.1)
@@ -144,7 +144,11 @@ def test_determinism(upper4):
     a, b, c = make(7), make(7), make(8)
     for name in ("amp", "omega", "kx", "ky", "phase", "direction"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
-        assert not np.array_equal(getattr(a, name), getattr(c, name)), name
+        if name != "amp":  # encounter bins: a^2 / 2 is the bin's energy, the same for every seed
+            assert not np.array_equal(getattr(a, name), getattr(c, name)), name
+    np.testing.assert_array_equal(a.amp, c.amp)
+    old_a, old_c = make(7, binning="equal_energy"), make(8, binning="equal_energy")
+    assert not np.array_equal(old_a.amp, old_c.amp)  # the earlier bins: a from S at the drawn frequency
     ta = a.track(60.0, 0.1, speed=U40, depth=1.0, craft=2)
     tb = b.track(60.0, 0.1, speed=U40, depth=1.0, craft=2)
     for key in ta:
