@@ -27,8 +27,9 @@ def main() -> None:
     args = ap.parse_args()
     rows = []
     print("| generator | heading [deg] | m0 target [m^2] | m0 realised [m^2] | variance error [%] | "
-          "PSD max abs error over 90 % band [dB] | band [Hz] | w vs elevation phase [deg] | wall [s] |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "PSD max abs error over 90 % band, 12 log bins [dB] | same, 0.03 Hz bands [dB] | band [Hz] | "
+          "w vs elevation phase [deg] | wall [s] |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for gen in ("shaped_noise", "spectral"):
         for hd in args.headings:
             argv = ["--generator", gen, "--heading-deg", str(hd), "--duration-s", str(args.duration_s),
@@ -37,13 +38,14 @@ def main() -> None:
             try:
                 res = run(build_parser().parse_args(argv))
             except ValueError as exc:
-                print(f"| {gen} | {hd:g} | refused: {exc} | | | | | | |")
+                print(f"| {gen} | {hd:g} | refused: {exc} | | | | | | | |")
                 rows.append({"generator": gen, "heading_deg": hd, "error": str(exc)})
                 continue
             wall = time.perf_counter() - t0
             ph = np.asarray(res["w_vs_elevation_phase_deg"])
             print(f"| {gen} | {hd:g} | {res['m0_target_m2']:.4f} | {res['m0_realised_m2']:.4f} | "
                   f"{res['variance_error_pct']:+.2f} | {res['psd_max_error_db']:.2f} | "
+                  f"{res['psd_max_error_db_fine']:.2f} | "
                   f"{res['band_hz'][0]:.3f}-{res['band_hz'][1]:.3f} | {ph.min():+.0f}..{ph.max():+.0f} | {wall:.1f} |")
             rows.append(_jsonable(res))
     if args.json:

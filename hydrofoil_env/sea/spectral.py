@@ -313,8 +313,8 @@ def encounter_bins(
 def _cached_bins(key: tuple, speed: float, heading: float, n_components: int, energy: float) -> EncounterBins:
     """:func:`encounter_bins` memoised per (spectrum key, speed, heading, count, energy).
 
-    Building the bins takes 3-6 ms, which would dominate an env reset; the memo is a pure-function
-    cache (the bins are read-only).
+    Building the bins takes about 6 ms, which would dominate an env reset; the memo is a
+    pure-function cache (the bins are read-only).
     """
     kind, hs, tp, gamma, wind = key
     spec = WaveSpectrum(kind=kind, hs=hs, tp=tp, gamma=gamma, wind_speed=float(wind))
