@@ -125,7 +125,10 @@ uniformly in log(omega_e) over that 90 % band (so the narrow low-frequency log b
 quartering sea are not left with one line), (c) by encounter energy and (d) by the
 omega_e^4-weighted energy (the acceleration moment m4) over the synthesised band [-]. Chosen by
 ``benchmarks/spectral_sea_discretisation.py`` (0.7, 0, 0.15, 0.15 had more margin at 0.03 Hz in head
-seas, 1.1 against 1.4 dB, but left 2.5 dB in the lowest log bin of a 4-hour following-sea record)."""
+seas, 1.1 against 1.4 dB, but left 2.5 dB in the lowest log bin of a 4-hour following-sea record).
+The line energies are unequal: for the elevation's extreme tail the sum counts as about 0.6 N
+equal-energy lines (4-sigma exceedances 21 % below a Gaussian sea's at N = 100, 11 % at 200,
+against 13.5 % and 6.8 % for equal-energy bins)."""
 
 UNIFORM_MARGIN = 2.0 * math.pi * 0.03
 """Widening of the 90 % band on each side for the uniform part of the ``"encounter"`` density [rad/s]
