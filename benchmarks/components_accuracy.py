@@ -1,7 +1,8 @@
 """How many spectral-sea components the closed-loop statistics need: ACS flights at several counts.
 
 The ACS (default tuning, 20 Hz) flies the REF-70 at 40 kn through spectral Neumann seas of
-``--components`` components each (equal-energy bins, the env's realisation), one craft per seed,
+``--components`` components each (the env's realisation: the default encounter bins; the stored
+``benchmarks/results/speed/components_accuracy_step.json`` predates them: equal-energy bins), one craft per seed,
 with the env's physics step and sea sampling. Per count: the mean over seeds of the RMS
 steering-station vertical acceleration, RMS pitch and RMS bow-height error after a 5 s warm-up over
 the seeds that kept flying (crashes counted apart, see ``_stats``), with the standard error of the

@@ -30,15 +30,19 @@ its sensor noise is the env's, as for the named ones (none, or :data:`SENSOR_NOI
 ENV_COMPONENTS = 100
 """Default components of the env's spectral sea (the analysis tools and ``hydrofoil-eval`` use 200).
 
-``python benchmarks/components_accuracy.py`` (ACS, 40 kn, upper sea state 4 head sea, 24 seeds x
-300 s, env sampling): the mean RMS steering-station acceleration of the seeds that kept flying is
-1.1673 +- 0.0080 m/s^2 at 100 components, 1.1709 +- 0.0039 at 200 and 1.1615 +- 0.0059 at 400 (no
-trend beyond the standard errors); the acceleration's third-octave band powers are within 0.99 dB
-of those at 400 components (200: 1.21 dB, 64: 2.01 dB). What fewer components do change: a sum of
-N equal-energy random-phase cosines is lighter-tailed than a Gaussian sea (kurtosis 3 - 3 / (2 N)):
-the elevation exceeds 4 sigma 13 % less often at N = 100, 7 % at 200, 3.4 % at 400 (exact, by
-inverting its characteristic function J0(sigma sqrt(2 / N) t)^N), and one episode's RMS varies more
-from seed to seed. Pass ``n_components=200`` or more for extreme-event statistics.
+``python benchmarks/components_accuracy.py`` (ACS, 40 kn, upper sea state 4 head sea, 24 seeds x 300
+s, env sampling; measured with the earlier equal-energy bins, ``spectral_binning="equal_energy"``):
+the mean RMS steering-station acceleration of the seeds that kept flying is 1.1673 +- 0.0080 m/s^2
+at 100 components, 1.1709 +- 0.0039 at 200 and 1.1615 +- 0.0059 at 400 (no trend beyond the standard
+errors); the acceleration's third-octave band powers are within 0.99 dB of those at 400 components
+(200: 1.21 dB, 64: 2.01 dB). What fewer components do change: a sum of N equal-energy random-phase
+cosines is lighter-tailed than a Gaussian sea (kurtosis 3 - 3 / (2 N)): the elevation exceeds 4
+sigma 13 % less often at N = 100, 7 % at 200, 3.4 % at 400 (exact, by inverting its characteristic
+function J0(sigma sqrt(2 / N) t)^N), and one episode's RMS varies more from seed to seed. The
+default encounter bins (:mod:`hydrofoil_env.sea.spectral`) have unequal line energies (about 0.6 N
+equal lines' worth): 4-sigma exceedances 20.8 % below Gaussian at 100, 10.8 % at 200, and their 0.03
+Hz band PSD is within 3.3 dB at 100 (1.4 dB at 200) in a 30-min head-sea record. Pass
+``n_components=200`` or more for extreme-event statistics.
 """
 
 ENV_SEA_SAMPLING = "call"
