@@ -47,6 +47,7 @@ import numpy as np
 from numba import njit
 
 from ..constants import DEG, G
+from ..frames import point_depth, point_depth_inline
 from ..validation import check_range
 from .acs_gains import (  # noqa: F401 - re-exported
     OVERTAKING_HEADINGS,
@@ -162,7 +163,7 @@ def _check_inputs(state: np.ndarray, measured: np.ndarray, setpoint: np.ndarray,
 def _pack(p: AcsParams, dt: float) -> np.ndarray:
     """Gains and constants as one float array for the compiled kernel (order: ``_G_*``)."""
     a = p.alloc
-    lever_c = -p.sensor_x * math.sin(p.theta_c) + p.sensor_z * math.cos(p.theta_c)
+    lever_c = point_depth(0.0, p.sensor_x, p.sensor_y, p.sensor_z, 1.0, 0.0, math.cos(p.theta_c), math.sin(p.theta_c))
     lp = math.exp(-2.0 * math.pi * p.accel_lp_hz * dt) if p.accel_lp_hz > 0.0 else 0.0
     return np.array([p.sensor_x, p.sensor_y, p.sensor_z, lever_c + p.height_bias, 2.0 * p.zeta_c * p.omega_c,
                      p.omega_c * p.omega_c, p.theta_c, lp, p.accel_fwd_x - p.accel_aft_x, p.k_h, p.k_hdot, p.k_hi,
@@ -209,11 +210,9 @@ def _kernel(g, x, y, sp, cmd, new):  # pragma: no cover - compiled below; mirror
         spi = sp[i] if sp.shape[0] > 1 else sp[0]
         phi = y[i, 0]
         theta = y[i, 1]
-        ct = math.cos(theta)
-        st = math.sin(theta)
-        cf = math.cos(phi)
-        sf = math.sin(phi)
-        h_meas = y[i, 9] - g[0] * st + g[1] * ct * sf + g[2] * ct * cf
+        cf, sf = math.cos(phi), math.sin(phi)
+        ct, st = math.cos(theta), math.sin(theta)
+        h_meas = point_depth_inline(y[i, 9], g[0], g[1], g[2], cf, sf, ct, st)  # CG height over the sea at the bow
         h_set = spi[0] + g[3]
         init = x[i, 5] > 0.5
         h_prev = x[i, 6] if init else h_meas

@@ -6,7 +6,7 @@ mass M_A comes from the foil strips (heave) and struts (sway) with all couplings
 Munk terms are left out because the quasi-steady strip lift already contains the steady
 circulation forces (estimate, documented). Kinematics ``eta_dot = J(eta) nu`` with
 R = Rz(psi) Ry(theta) Rx(phi); near theta = +-90 deg cos(theta) is floored at 1e-6 so the Euler
-rates stay finite.
+rates stay finite (:mod:`hydrofoil_env.frames`).
 
 Every strip quarter-chord point, strut and immersed hull station gets its own sea sample
 (:func:`hydrofoil_env.sea.core_view.sea_at`, with the body offsets from the CG), the local
@@ -24,6 +24,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..frames import euler_rates_inline, euler_trig_inline, rzyx_terms_inline
 from .actuators import servo_rate
 from .foils import froude_ratio, strip_coefficients, strip_force
 from .hull import station_force
@@ -196,18 +197,8 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
     px, py, pz = x[0], x[1], x[2]
     phi, th, psi = x[3], x[4], x[5]
     uu, vv, ww, p, q, rr = x[6], x[7], x[8], x[9], x[10], x[11]
-    cf, sf = math.cos(phi), math.sin(phi)
-    ct, st = math.cos(th), math.sin(th)
-    cp, sp = math.cos(psi), math.sin(psi)
-    R00 = cp * ct
-    R01 = -sp * cf + cp * st * sf
-    R02 = sp * sf + cp * cf * st
-    R10 = sp * ct
-    R11 = cp * cf + sf * st * sp
-    R12 = -cp * sf + st * sp * cf
-    R20 = -st
-    R21 = ct * sf
-    R22 = ct * cf
+    cf, sf, ct, st, cp, sp = euler_trig_inline(phi, th, psi)
+    R00, R01, R02, R10, R11, R12, R20, R21, R22 = rzyx_terms_inline(cf, sf, ct, st, cp, sp)
     # the current state's point context (sampling now, and the hull stations' reach), then the sea
     cn = ln[3]
     cn[0], cn[1], cn[2], cn[3], cn[4], cn[5], cn[6], cn[7], cn[8] = R00, R01, R02, R10, R11, R12, R20, R21, R22
@@ -452,13 +443,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
     xdot[0] = R00 * uu + R01 * vv + R02 * ww
     xdot[1] = R10 * uu + R11 * vv + R12 * ww
     xdot[2] = R20 * uu + R21 * vv + R22 * ww
-    ctg = ct
-    if abs(ctg) < 1e-6:
-        ctg = 1e-6 if ctg >= 0.0 else -1e-6
-    qs = q * sf + rr * cf
-    xdot[3] = p + qs * st / ctg
-    xdot[4] = q * cf - rr * sf
-    xdot[5] = qs / ctg
+    xdot[3], xdot[4], xdot[5] = euler_rates_inline(p, q, rr, cf, sf, ct, st)
 
     # servos
     sv = model.servo

@@ -16,6 +16,7 @@ import numpy as np
 from numba import njit
 
 from ..constants import G
+from ..frames import euler_trig_inline, rzyx_terms_inline
 from ..sea.core_view import MODE_COMPONENTS, sea_at
 from ..sea.spectral import components_line_row_attached, line_constants, shift_phasors
 from ..sea.spectral import components_point_fast_row as _fast_row
@@ -133,19 +134,8 @@ def held_point(ctx, rx, ry, rz):
 @njit(cache=True, nogil=True)
 def hold_context(x, t, dt, ctx):
     """Fill ``ctx`` (20,) for :func:`held_point` from the state ``x`` at the step start t, step dt."""
-    phi, th, psi = x[3], x[4], x[5]
-    cf, sf = math.cos(phi), math.sin(phi)
-    ct, st = math.cos(th), math.sin(th)
-    cp, sp = math.cos(psi), math.sin(psi)
-    ctx[0] = cp * ct
-    ctx[1] = -sp * cf + cp * st * sf
-    ctx[2] = sp * sf + cp * cf * st
-    ctx[3] = sp * ct
-    ctx[4] = cp * cf + sf * st * sp
-    ctx[5] = -cp * sf + st * sp * cf
-    ctx[6] = -st
-    ctx[7] = ct * sf
-    ctx[8] = ct * cf
+    cf, sf, ct, st, cp, sp = euler_trig_inline(x[3], x[4], x[5])
+    ctx[0], ctx[1], ctx[2], ctx[3], ctx[4], ctx[5], ctx[6], ctx[7], ctx[8] = rzyx_terms_inline(cf, sf, ct, st, cp, sp)
     for j in range(3):
         ctx[9 + j] = x[j]
     for j in range(6):

@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 
+from ..frames import point_depth
 from .layout import N_SENS, SENSOR_NAMES
 from .model import P_SENSOR_LAG, CraftModel
 
@@ -37,7 +38,7 @@ def surface_under_bow_sensor(model: CraftModel, eta: np.ndarray, bow_height: np.
     """
     sx, sy, sz = np.asarray(model.sens)[0]
     phi, th = eta[..., 3], eta[..., 4]
-    z_sensor = eta[..., 2] - sx * np.sin(th) + sy * np.cos(th) * np.sin(phi) + sz * np.cos(th) * np.cos(phi)
+    z_sensor = point_depth(eta[..., 2], sx, sy, sz, np.cos(phi), np.sin(phi), np.cos(th), np.sin(th))
     return -bow_height - z_sensor
 
 

@@ -14,6 +14,7 @@ import numpy as np
 
 from ..craft.layout import IPHI, IPSI, ITHETA, IX, IY, IZ
 from ..craft.model import S_FOIL, S_X, S_Y, S_Z, CraftModel
+from ..frames import rzyx
 from ..sea.core_view import SeaView, sea_at
 
 __all__ = ["HumanViewer", "render_frame"]
@@ -22,15 +23,6 @@ _HULL_LEN = 22.7
 _HULL_BEAM = 6.55
 _KEEL_Z = 2.0
 _DECK_Z = -1.5
-
-
-def _rot(phi: float, theta: float, psi: float) -> np.ndarray:
-    """Body-to-NED rotation (zyx Euler)."""
-    cf, sf, ct, st, cp, sp = math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(psi), \
-        math.sin(psi)
-    return np.array([[cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf],
-                     [sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf],
-                     [-st, ct * sf, ct * cf]])
 
 
 def _elevation(view: SeaView, i: int, t: float, xs: np.ndarray, ys: np.ndarray, x0: float, y0: float,
@@ -58,7 +50,7 @@ def draw(fig: Any, model: CraftModel, x: np.ndarray, view: SeaView, i: int, t: f
     grid = fig.add_gridspec(1, 2, width_ratios=(2.5, 1.0), wspace=0.25)
     ax1 = fig.add_subplot(grid[0])
     ax2 = fig.add_subplot(grid[1])
-    R = _rot(float(x[IPHI]), float(x[ITHETA]), float(x[IPSI]))
+    R = rzyx(float(x[IPHI]), float(x[ITHETA]), float(x[IPSI]))
     pos = np.array([x[IX], x[IY], x[IZ]])
 
     def world(pts_b: np.ndarray) -> np.ndarray:
