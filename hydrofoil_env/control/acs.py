@@ -94,6 +94,18 @@ K_CRF = 19  # low-passed crest deficit at the bow [m]
 NS_ACS = 20
 """Number of controller-state columns per craft."""
 
+# columns of the kernel's packed gains and constants (:func:`_pack`)
+(_G_SENSOR_X, _G_SENSOR_Y, _G_SENSOR_Z, _G_H_OFFSET, _G_FILT_H, _G_FILT_V, _G_THETA_C, _G_ACC_LP, _G_ACC_BASE,
+ _G_K_H, _G_K_HDOT, _G_K_HI, _G_K_A, _G_K_TROUGH, _G_TROUGH_MARGIN, _G_K_THETA, _G_K_Q, _G_K_THETAI, _G_K_QDOT,
+ _G_ALLOC_00, _G_ALLOC_01, _G_ALLOC_10, _G_ALLOC_11, _G_BANK_LIMIT, _G_K_PHI, _G_K_P, _G_K_R, _G_K_RI, _G_K_U,
+ _G_K_UI, _G_FLAP_LIMIT, _G_RUDDER_LIMIT, _G_IH_LIMIT, _G_ITH_LIMIT, _G_IR_LIMIT, _G_IU_LIMIT, _G_GRAVITY, _G_DT,
+ _G_K_TROUGH_LIN, _G_TROUGH_LIN_REF, _G_K_CREST, _G_CREST_MARGIN, _G_K_CREST_PITCH, _G_CREST_PITCH_LIMIT,
+ _G_PITCH_PRIORITY, _G_CREST_LP, _G_CREST_MARGIN_HEAD) = range(47)
+_N_G = 47
+# setpoint columns: bow-height setpoint [m], yaw-rate command [rad/s], speed setpoint [m/s], overtaking-sea
+# weight [-]
+_S_HEIGHT, _S_YAW_RATE, _S_SPEED, _S_OVERTAKING = range(4)
+
 def bank_command(speed: np.ndarray, yaw_rate_command: np.ndarray, limit: float = 60.0 * DEG) -> np.ndarray:
     """Coordinated-turn bank angle phi_c = atan(U r_c / g) [rad], clipped to +-limit.
 
@@ -161,18 +173,59 @@ def _check_inputs(state: np.ndarray, measured: np.ndarray, setpoint: np.ndarray,
 
 
 def _pack(p: AcsParams, dt: float) -> np.ndarray:
-    """Gains and constants as one float array for the compiled kernel (order: ``_G_*``)."""
+    """Gains and constants as one float array (_N_G,) for the compiled kernel (columns ``_G_*``)."""
     a = p.alloc
     lever_c = point_depth(0.0, p.sensor_x, p.sensor_y, p.sensor_z, 1.0, 0.0, math.cos(p.theta_c), math.sin(p.theta_c))
     lp = math.exp(-2.0 * math.pi * p.accel_lp_hz * dt) if p.accel_lp_hz > 0.0 else 0.0
-    return np.array([p.sensor_x, p.sensor_y, p.sensor_z, lever_c + p.height_bias, 2.0 * p.zeta_c * p.omega_c,
-                     p.omega_c * p.omega_c, p.theta_c, lp, p.accel_fwd_x - p.accel_aft_x, p.k_h, p.k_hdot, p.k_hi,
-                     p.k_a, p.k_trough, p.trough_margin, p.k_theta, p.k_q, p.k_thetai, p.k_qdot, a[0][0], a[0][1],
-                     a[1][0], a[1][1], p.bank_limit, p.k_phi, p.k_p, p.k_r, p.k_ri, p.k_u, p.k_ui, p.flap_limit,
-                     p.rudder_limit, p.ih_limit, p.ith_limit, p.ir_limit, p.iu_limit, G, dt, p.k_trough_lin,
-                     p.trough_lin_ref, p.k_crest, p.crest_margin, p.k_crest_pitch, p.crest_pitch_limit,
-                     p.pitch_priority, math.exp(-2.0 * math.pi * p.crest_lp_hz * dt) if p.crest_lp_hz > 0.0 else 0.0,
-                     p.crest_margin_head])
+    g = np.empty(_N_G)
+    g[_G_SENSOR_X] = p.sensor_x
+    g[_G_SENSOR_Y] = p.sensor_y
+    g[_G_SENSOR_Z] = p.sensor_z
+    g[_G_H_OFFSET] = lever_c + p.height_bias
+    g[_G_FILT_H] = 2.0 * p.zeta_c * p.omega_c
+    g[_G_FILT_V] = p.omega_c * p.omega_c
+    g[_G_THETA_C] = p.theta_c
+    g[_G_ACC_LP] = lp
+    g[_G_ACC_BASE] = p.accel_fwd_x - p.accel_aft_x
+    g[_G_K_H] = p.k_h
+    g[_G_K_HDOT] = p.k_hdot
+    g[_G_K_HI] = p.k_hi
+    g[_G_K_A] = p.k_a
+    g[_G_K_TROUGH] = p.k_trough
+    g[_G_TROUGH_MARGIN] = p.trough_margin
+    g[_G_K_THETA] = p.k_theta
+    g[_G_K_Q] = p.k_q
+    g[_G_K_THETAI] = p.k_thetai
+    g[_G_K_QDOT] = p.k_qdot
+    g[_G_ALLOC_00] = a[0][0]
+    g[_G_ALLOC_01] = a[0][1]
+    g[_G_ALLOC_10] = a[1][0]
+    g[_G_ALLOC_11] = a[1][1]
+    g[_G_BANK_LIMIT] = p.bank_limit
+    g[_G_K_PHI] = p.k_phi
+    g[_G_K_P] = p.k_p
+    g[_G_K_R] = p.k_r
+    g[_G_K_RI] = p.k_ri
+    g[_G_K_U] = p.k_u
+    g[_G_K_UI] = p.k_ui
+    g[_G_FLAP_LIMIT] = p.flap_limit
+    g[_G_RUDDER_LIMIT] = p.rudder_limit
+    g[_G_IH_LIMIT] = p.ih_limit
+    g[_G_ITH_LIMIT] = p.ith_limit
+    g[_G_IR_LIMIT] = p.ir_limit
+    g[_G_IU_LIMIT] = p.iu_limit
+    g[_G_GRAVITY] = G
+    g[_G_DT] = dt
+    g[_G_K_TROUGH_LIN] = p.k_trough_lin
+    g[_G_TROUGH_LIN_REF] = p.trough_lin_ref
+    g[_G_K_CREST] = p.k_crest
+    g[_G_CREST_MARGIN] = p.crest_margin
+    g[_G_K_CREST_PITCH] = p.k_crest_pitch
+    g[_G_CREST_PITCH_LIMIT] = p.crest_pitch_limit
+    g[_G_PITCH_PRIORITY] = p.pitch_priority
+    g[_G_CREST_LP] = math.exp(-2.0 * math.pi * p.crest_lp_hz * dt) if p.crest_lp_hz > 0.0 else 0.0
+    g[_G_CREST_MARGIN_HEAD] = p.crest_margin_head
+    return g
 
 
 def _sgn(v: float) -> float:
@@ -205,97 +258,100 @@ def _clamp_i(i_new: float, gain: float, limit: float) -> float:
 
 def _kernel(g, x, y, sp, cmd, new):  # pragma: no cover - compiled below; mirrored by tests/control/acs_reference.py
     n = x.shape[0]
-    dt = g[37]
+    dt = g[_G_DT]
     for i in range(n):
         spi = sp[i] if sp.shape[0] > 1 else sp[0]
-        phi = y[i, 0]
-        theta = y[i, 1]
+        phi = y[i, M_PHI]
+        theta = y[i, M_THETA]
         cf, sf = math.cos(phi), math.sin(phi)
         ct, st = math.cos(theta), math.sin(theta)
-        h_meas = point_depth_inline(y[i, 9], g[0], g[1], g[2], cf, sf, ct, st)  # CG height over the sea at the bow
-        h_set = spi[0] + g[3]
-        init = x[i, 5] > 0.5
-        h_prev = x[i, 6] if init else h_meas
-        v_prev = x[i, 7] if init else 0.0
-        az = y[i, 5]
+        # CG height above the surface under the bow sensor
+        h_meas = point_depth_inline(y[i, M_BOW], g[_G_SENSOR_X], g[_G_SENSOR_Y], g[_G_SENSOR_Z], cf, sf, ct, st)
+        h_set = spi[_S_HEIGHT] + g[_G_H_OFFSET]
+        init = x[i, K_INIT] > 0.5
+        h_prev = x[i, K_H] if init else h_meas
+        v_prev = x[i, K_HDOT] if init else 0.0
+        az = y[i, M_AZ_CG]
         v_pred = v_prev + dt * az
         h_pred = h_prev + dt * 0.5 * (v_prev + v_pred)
         e_f = h_meas - h_pred
-        h_hat = h_pred + dt * g[4] * e_f
-        v_hat = v_pred + dt * g[5] * e_f
+        h_hat = h_pred + dt * g[_G_FILT_H] * e_f
+        v_hat = v_pred + dt * g[_G_FILT_V] * e_f
         e_h = h_set - h_hat
-        w_ot = spi[3] if sp.shape[1] > 3 else 0.0  # overtaking-sea weight
-        deficit = max(h_set - (w_ot * g[41] + (1.0 - w_ot) * g[46]) - h_meas, 0.0)  # crest at the bow
-        deficit = g[45] * x[i, 19] + (1.0 - g[45]) * deficit if init else deficit
-        e_th0 = g[6] - theta
-        e_th = e_th0 + min(g[42] * deficit, g[43])
-        ih = x[i, 8]
-        ith = x[i, 9]
-        lp = g[7]
-        qdot_raw = (y[i, 7] - y[i, 8]) / g[8]
-        az_f = lp * x[i, 17] + (1.0 - lp) * az if init else az
-        qdot_f = lp * x[i, 18] + (1.0 - lp) * qdot_raw if init else qdot_raw
-        a_cmd = g[9] * e_h - g[10] * v_hat + g[11] * ih - g[12] * az_f
-        a_cmd -= g[13] * max(h_meas - h_set - g[14], 0.0) + g[38] * (h_meas - h_set - g[39])
-        a_cmd += g[40] * deficit
-        al_cmd = g[15] * e_th - g[16] * y[i, 3] + g[17] * ith - g[18] * qdot_f
-        h_sym = g[19] * a_cmd
-        h_aft = g[21] * a_cmd
-        p_sym = g[20] * al_cmd
-        p_aft = g[22] * al_cmd
-        r_c = spi[1]
-        speed = y[i, 10]
-        phi_c = math.atan(max(speed, 0.0) * r_c / g[36])
-        phi_c = min(max(phi_c, -g[23]), g[23])
-        d_diff = g[24] * (phi_c - phi) - g[25] * y[i, 2]
-        e_r = r_c - y[i, 4]
-        ir = x[i, 10]
-        d_rud = g[26] * e_r + g[27] * ir
-        e_u = spi[2] - speed
-        iu = x[i, 11]
-        fl = g[30]
-        rl = g[31]
-        b0 = x[i, 0] + p_sym + d_diff
-        b1 = x[i, 1] + p_sym - d_diff
-        b2 = x[i, 2] + p_aft
+        w_ot = spi[_S_OVERTAKING] if sp.shape[1] > _S_OVERTAKING else 0.0  # overtaking-sea weight
+        margin = w_ot * g[_G_CREST_MARGIN] + (1.0 - w_ot) * g[_G_CREST_MARGIN_HEAD]
+        deficit = max(h_set - margin - h_meas, 0.0)  # crest at the bow
+        deficit = g[_G_CREST_LP] * x[i, K_CRF] + (1.0 - g[_G_CREST_LP]) * deficit if init else deficit
+        e_th0 = g[_G_THETA_C] - theta
+        e_th = e_th0 + min(g[_G_K_CREST_PITCH] * deficit, g[_G_CREST_PITCH_LIMIT])
+        ih = x[i, K_IH]
+        ith = x[i, K_ITH]
+        lp = g[_G_ACC_LP]
+        qdot_raw = (y[i, M_AZ_FWD] - y[i, M_AZ_AFT]) / g[_G_ACC_BASE]
+        az_f = lp * x[i, K_AZF] + (1.0 - lp) * az if init else az
+        qdot_f = lp * x[i, K_QDF] + (1.0 - lp) * qdot_raw if init else qdot_raw
+        a_cmd = g[_G_K_H] * e_h - g[_G_K_HDOT] * v_hat + g[_G_K_HI] * ih - g[_G_K_A] * az_f
+        a_cmd -= (g[_G_K_TROUGH] * max(h_meas - h_set - g[_G_TROUGH_MARGIN], 0.0)
+                  + g[_G_K_TROUGH_LIN] * (h_meas - h_set - g[_G_TROUGH_LIN_REF]))
+        a_cmd += g[_G_K_CREST] * deficit
+        al_cmd = g[_G_K_THETA] * e_th - g[_G_K_Q] * y[i, M_Q] + g[_G_K_THETAI] * ith - g[_G_K_QDOT] * qdot_f
+        h_sym = g[_G_ALLOC_00] * a_cmd
+        h_aft = g[_G_ALLOC_10] * a_cmd
+        p_sym = g[_G_ALLOC_01] * al_cmd
+        p_aft = g[_G_ALLOC_11] * al_cmd
+        r_c = spi[_S_YAW_RATE]
+        speed = y[i, M_SPEED]
+        phi_c = math.atan(max(speed, 0.0) * r_c / g[_G_GRAVITY])
+        phi_c = min(max(phi_c, -g[_G_BANK_LIMIT]), g[_G_BANK_LIMIT])
+        d_diff = g[_G_K_PHI] * (phi_c - phi) - g[_G_K_P] * y[i, M_P]
+        e_r = r_c - y[i, M_R]
+        ir = x[i, K_IR]
+        d_rud = g[_G_K_R] * e_r + g[_G_K_RI] * ir
+        e_u = spi[_S_SPEED] - speed
+        iu = x[i, K_IU]
+        fl = g[_G_FLAP_LIMIT]
+        rl = g[_G_RUDDER_LIMIT]
+        b0 = x[i, K_TRIM + C_PORT] + p_sym + d_diff
+        b1 = x[i, K_TRIM + C_STBD] + p_sym - d_diff
+        b2 = x[i, K_TRIM + C_SINGLE] + p_aft
         lam = 1.0
-        if g[44] > 0.5:  # priority allocation: the heave part scaled to fit beside pitch and roll
+        if g[_G_PITCH_PRIORITY] > 0.5:  # priority allocation: the heave part scaled to fit beside pitch and roll
             lam = min(_room(b0, h_sym, fl), _room(b1, h_sym, fl), _room(b2, h_aft, fl))
         raw0 = b0 + lam * h_sym
         raw1 = b1 + lam * h_sym
         raw2 = b2 + lam * h_aft
-        raw3 = x[i, 3] + d_rud
-        raw4 = x[i, 4] + g[28] * e_u + g[29] * iu
-        cmd[i, 0] = min(max(raw0, -fl), fl)
-        cmd[i, 1] = min(max(raw1, -fl), fl)
-        cmd[i, 2] = min(max(raw2, -fl), fl)
-        cmd[i, 3] = min(max(raw3, -rl), rl)
-        cmd[i, 4] = min(max(raw4, 0.0), 1.0)
+        raw3 = x[i, K_TRIM + C_RUDDER] + d_rud
+        raw4 = x[i, K_TRIM + C_THROTTLE] + g[_G_K_U] * e_u + g[_G_K_UI] * iu
+        cmd[i, C_PORT] = min(max(raw0, -fl), fl)
+        cmd[i, C_STBD] = min(max(raw1, -fl), fl)
+        cmd[i, C_SINGLE] = min(max(raw2, -fl), fl)
+        cmd[i, C_RUDDER] = min(max(raw3, -rl), rl)
+        cmd[i, C_THROTTLE] = min(max(raw4, 0.0), 1.0)
         hi_f = raw0 > fl or raw1 > fl
         lo_f = raw0 < -fl or raw1 < -fl
         hi_a = raw2 > fl
         lo_a = raw2 < -fl
         sh = _sgn(e_h)
-        blocked_h = _freeze(0.0, hi_f, lo_f, hi_a, lo_a, _sgn(g[19]) * sh, _sgn(g[21]) * sh) or \
+        blocked_h = _freeze(0.0, hi_f, lo_f, hi_a, lo_a, _sgn(g[_G_ALLOC_00]) * sh, _sgn(g[_G_ALLOC_10]) * sh) or \
             (lam < 1.0 and sh * a_cmd > 0.0)
         sth = _sgn(e_th0)
-        blocked_th = _freeze(0.0, hi_f, lo_f, hi_a, lo_a, _sgn(g[20]) * sth, _sgn(g[22]) * sth)
+        blocked_th = _freeze(0.0, hi_f, lo_f, hi_a, lo_a, _sgn(g[_G_ALLOC_01]) * sth, _sgn(g[_G_ALLOC_11]) * sth)
         blocked_r = (e_r > 0 and raw3 > rl) or (e_r < 0 and raw3 < -rl)
         blocked_u = (e_u > 0 and raw4 > 1.0) or (e_u < 0 and raw4 < 0.0)
         for j in range(x.shape[1]):
             new[i, j] = x[i, j]
-        new[i, 5] = 1.0
-        new[i, 6] = h_hat
-        new[i, 7] = v_hat
-        new[i, 8] = _clamp_i(ih if blocked_h else ih + dt * e_h, g[11], g[32])
-        new[i, 9] = _clamp_i(ith if blocked_th else ith + dt * e_th0, g[17], g[33])
-        new[i, 10] = _clamp_i(ir if blocked_r else ir + dt * e_r, g[27], g[34])
-        new[i, 11] = _clamp_i(iu if blocked_u else iu + dt * e_u, g[29], g[35])
+        new[i, K_INIT] = 1.0
+        new[i, K_H] = h_hat
+        new[i, K_HDOT] = v_hat
+        new[i, K_IH] = _clamp_i(ih if blocked_h else ih + dt * e_h, g[_G_K_HI], g[_G_IH_LIMIT])
+        new[i, K_ITH] = _clamp_i(ith if blocked_th else ith + dt * e_th0, g[_G_K_THETAI], g[_G_ITH_LIMIT])
+        new[i, K_IR] = _clamp_i(ir if blocked_r else ir + dt * e_r, g[_G_K_RI], g[_G_IR_LIMIT])
+        new[i, K_IU] = _clamp_i(iu if blocked_u else iu + dt * e_u, g[_G_K_UI], g[_G_IU_LIMIT])
         for j in range(5):
-            new[i, 12 + j] = cmd[i, j]
-        new[i, 17] = az_f
-        new[i, 18] = qdot_f
-        new[i, 19] = deficit
+            new[i, K_LAST + j] = cmd[i, j]
+        new[i, K_AZF] = az_f
+        new[i, K_QDF] = qdot_f
+        new[i, K_CRF] = deficit
 
 
 _sgn = njit(cache=True, inline="always")(_sgn)

@@ -29,6 +29,7 @@ from .actuators import servo_rate
 from .foils import froude_ratio, strip_coefficients, strip_force
 from .hull import station_force
 from .layout import (
+    A_STRIP_VENT,
     D_KEEL_CLEAR,
     D_SENS,
     D_STRIP_H,
@@ -41,6 +42,18 @@ from .layout import (
     D_THRUST,
     I_DELTA,
     I_LIFT,
+    IP,
+    IPHI,
+    IPSI,
+    IQ,
+    IR,
+    ITHETA,
+    IU,
+    IV,
+    IW,
+    IX,
+    IY,
+    IZ,
 )
 from .model import (
     H_DX,
@@ -115,8 +128,33 @@ from .model import (
 from .propulsion import thrust
 from .sampling import (  # noqa: F401 - re-exported
     _FAST_ROW_MIN,
+    CTX_HALF_DT,
+    CTX_R,
+    CTX_R00,
+    CTX_R01,
+    CTX_R02,
+    CTX_R10,
+    CTX_R11,
+    CTX_R12,
+    CTX_R20,
+    CTX_R21,
+    CTX_R22,
+    CTX_T,
+    CTX_U,
+    CTX_X,
+    CTX_Y,
+    CTX_Z,
     LINE_MIN_POINTS,
     LINE_TOL,
+    LN_BUF,
+    LN_NOW,
+    N_CTX,
+    N_SB,
+    SB_FLAG,
+    SB_VD,
+    SB_VE,
+    SB_VN,
+    SB_ZETA,
     LineSet,
     fill_line,
     held_point,
@@ -167,8 +205,8 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         full: Also evaluate the diagnostics, sensors and every hull station.
         held: Use the once-per-step sea of ``hold`` (see :func:`sample_points`) instead of sampling
             the sea at (t, this state's points); the bow sensor (``full`` only) is always sampled.
-        hold: (NS + 3 + NH, 5) held sea per strip, strut, hull station (only used if ``held``).
-        ctx: (20,) step-start context of :func:`held_point` (only used if ``held``).
+        hold: (NS + 3 + NH, N_SB) held sea per strip, strut, hull station (only used if ``held``).
+        ctx: (N_CTX,) step-start context of :func:`held_point` (only used if ``held``).
         lines: :class:`LineSet` of the model (see :func:`point_lines`).
         ln: :func:`line_scratch` of this craft.
         use_lines: Sample the sea of the strip rows and the hull row by phasor recurrence along
@@ -193,32 +231,32 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
     emerge = sc[P_EMERGE]
     lag = sc[P_LAG]
     dw = sc[P_DOWNWASH]
-    aux_sv = 25  # A_STRIP_VENT
-    px, py, pz = x[0], x[1], x[2]
-    phi, th, psi = x[3], x[4], x[5]
-    uu, vv, ww, p, q, rr = x[6], x[7], x[8], x[9], x[10], x[11]
+    px, py, pz = x[IX], x[IY], x[IZ]
+    phi, th, psi = x[IPHI], x[ITHETA], x[IPSI]
+    uu, vv, ww, p, q, rr = x[IU], x[IV], x[IW], x[IP], x[IQ], x[IR]
     cf, sf, ct, st, cp, sp = euler_trig_inline(phi, th, psi)
     R00, R01, R02, R10, R11, R12, R20, R21, R22 = rzyx_terms_inline(cf, sf, ct, st, cp, sp)
     # the current state's point context (sampling now, and the hull stations' reach), then the sea
-    cn = ln[3]
-    cn[0], cn[1], cn[2], cn[3], cn[4], cn[5], cn[6], cn[7], cn[8] = R00, R01, R02, R10, R11, R12, R20, R21, R22
-    cn[9], cn[10], cn[11] = px, py, pz
-    for a in range(12, 18):
+    cn = ln[LN_NOW]
+    (cn[CTX_R00], cn[CTX_R01], cn[CTX_R02], cn[CTX_R10], cn[CTX_R11], cn[CTX_R12], cn[CTX_R20], cn[CTX_R21],
+     cn[CTX_R22]) = R00, R01, R02, R10, R11, R12, R20, R21, R22
+    cn[CTX_X], cn[CTX_Y], cn[CTX_Z] = px, py, pz
+    for a in range(CTX_U, CTX_R + 1):
         cn[a] = 0.0
-    cn[18] = t
-    cn[19] = 0.0
+    cn[CTX_T] = t
+    cn[CTX_HALF_DT] = 0.0
     if held:
         sea_buf = hold
     else:
-        sea_buf = ln[2]
+        sea_buf = ln[LN_BUF]
         for a in range(sea_buf.shape[0]):
-            sea_buf[a, 4] = 0.0
+            sea_buf[a, SB_FLAG] = 0.0
     need = True
-    if held and hold[0, 4] != 0.0:  # strips and struts sampled this step: is a reachable hull station missing?
+    if held and hold[0, SB_FLAG] != 0.0:  # strips and struts sampled this step: is a reachable hull station missing?
         need = False
         nt = strut.shape[0]
         for j in range(hull.shape[0]):
-            if hold[ns + nt + j, 4] == 0.0 and not hull_out_of_reach(pz + R20 * hull[j, H_X] + R22 * hull[j, H_Z],
+            if hold[ns + nt + j, SB_FLAG] == 0.0 and not hull_out_of_reach(pz + R20 * hull[j, H_X] + R22 * hull[j, H_Z],
                                                                      zeta_bound, full):
                 need = True
                 break
@@ -251,14 +289,14 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         ry = strip[k, S_Y]
         rz = strip[k, S_Z]
         nz = pz + R20 * rx + R21 * ry + R22 * rz
-        zeta, vn, ve, vd = sea_buf[k, 0], sea_buf[k, 1], sea_buf[k, 2], sea_buf[k, 3]
+        zeta, vn, ve, vd = sea_buf[k, SB_ZETA], sea_buf[k, SB_VN], sea_buf[k, SB_VE], sea_buf[k, SB_VD]
         h = nz + zeta
         vx = uu + q * rz - rr * ry - (R00 * vn + R10 * ve + R20 * vd)
         vz = ww + p * ry - q * rx - (R02 * vn + R12 * ve + R22 * vd)
         chord = strip[k, S_CHORD]
         act = int(strip[k, S_ACT])
         delta = x[I_DELTA + act]
-        vent = aux[aux_sv + k] > 0.5
+        vent = aux[A_STRIP_VENT + k] > 0.5
         if chord != fr_chord:
             fr_chord = chord
             fr = froude_ratio(math.sqrt(u2 / (g * chord))) if use_froude else 1.0
@@ -310,7 +348,8 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
     for s in range(strut.shape[0]):
         rx = strut[s, T_X]
         ry = strut[s, T_Y]
-        zeta, vn, ve, vd = sea_buf[ns + s, 0], sea_buf[ns + s, 1], sea_buf[ns + s, 2], sea_buf[ns + s, 3]
+        b = ns + s
+        zeta, vn, ve, vd = sea_buf[b, SB_ZETA], sea_buf[b, SB_VN], sea_buf[b, SB_VE], sea_buf[b, SB_VD]
         ztip = strut[s, T_ZTIP]
         length = ztip - strut[s, T_ZROOT]
         hw = pz + R20 * rx + R21 * ry + R22 * ztip + zeta
@@ -366,13 +405,13 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
                 dmax = nz + zeta_bound
             continue
         b = ns + 3 + j
-        d = nz + sea_buf[b, 0]
+        d = nz + sea_buf[b, SB_ZETA]
         if d > dmax:
             dmax = d
         if d > 0.0:
-            if sea_buf[b, 4] == 2.0:  # the row was sampled for the elevation only
-                hull_row_velocities(sea, i, lines.line_of[b], lines, ln, ctx if held else ln[3], sea_buf)
-            vn, ve, vd = sea_buf[b, 1], sea_buf[b, 2], sea_buf[b, 3]
+            if sea_buf[b, SB_FLAG] == 2.0:  # the row was sampled for the elevation only
+                hull_row_velocities(sea, i, lines.line_of[b], lines, ln, ctx if held else ln[LN_NOW], sea_buf)
+            vn, ve, vd = sea_buf[b, SB_VN], sea_buf[b, SB_VE], sea_buf[b, SB_VD]
             vx = uu + q * rz - (R00 * vn + R10 * ve + R20 * vd)
             vy = vv + rr * rx - p * rz - (R01 * vn + R11 * ve + R21 * vd)
             vz = ww - q * rx - (R02 * vn + R12 * ve + R22 * vd)
@@ -487,7 +526,7 @@ def derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full):
     e = np.zeros((1, 1), dtype=np.int64)
     lines = LineSet(np.full(n_pts, -1, dtype=np.int64), e, np.zeros((1, 6)), e.copy(), np.zeros(3))
     _derivative_compiled(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full, False,
-                         np.zeros((n_pts, 5)), np.zeros(20), lines, line_scratch(sea, i, n_pts), False)
+                         np.zeros((n_pts, N_SB)), np.zeros(N_CTX), lines, line_scratch(sea, i, n_pts), False)
 
 derivative_inline = njit(inline="always")(_derivative)
 """The same function inlined at numba-IR level into its caller (the RK4 loop has one call site), which

@@ -20,6 +20,7 @@ from ..frames import euler_trig_inline, rzyx_terms_inline
 from ..sea.core_view import MODE_COMPONENTS, sea_at
 from ..sea.spectral import components_line_row_attached, line_constants, shift_phasors
 from ..sea.spectral import components_point_fast_row as _fast_row
+from .layout import IPHI, IPSI, ITHETA, IU, IX
 from .model import (
     H_X,
     H_Z,
@@ -37,6 +38,20 @@ LINE_TOL = 1e-12
 """Largest deviation of a point from its row's equal spacing [m] (the rows are exact to rounding)."""
 LINE_MIN_POINTS = 3
 """Shortest row evaluated by phasor recurrence (shorter ones are sampled point by point)."""
+
+# The point context (N_CTX,) of :func:`held_point`: the body-to-NED rotation R (row-major), the NED
+# position and the body velocities (u, v, w, p, q, r) of the state it was taken from, the sampling
+# time [s], dt/2 [s] (0: the points now, no prediction) and k_max of the rows' sampler
+# (:func:`line_scratch`).
+(CTX_R00, CTX_R01, CTX_R02, CTX_R10, CTX_R11, CTX_R12, CTX_R20, CTX_R21, CTX_R22, CTX_X, CTX_Y, CTX_Z,
+ CTX_U, CTX_V, CTX_W, CTX_P, CTX_Q, CTX_R, CTX_T, CTX_HALF_DT, CTX_KMAX) = range(21)
+N_CTX = 21
+# Columns of a sample buffer (points, N_SB) (``hold``, ``ln[LN_BUF]``): the sea at a point and its flag
+# (0: not sampled yet, 1: sampled, 2: elevation only, see :func:`hull_row_velocities`).
+SB_ZETA, SB_VN, SB_VE, SB_VD, SB_FLAG = range(5)
+N_SB = 5
+# Fields of the per-craft row-sampler scratch tuple ``ln`` (:func:`line_scratch`).
+LN_PRE, LN_SCR, LN_BUF, LN_NOW = range(4)
 
 
 
@@ -119,29 +134,30 @@ def hull_out_of_reach(z_station, zeta_bound, full):
 def held_point(ctx, rx, ry, rz):
     """NED point predicted at the step midpoint for body offset r: p0 + R0 (r + dt/2 (v0 + w0 x r)).
 
-    ``ctx`` holds the state at the step start: R0 (9, row-major), p0 (3), nu0 (6), then the
+    ``ctx`` (the ``CTX_*`` layout) holds the state at the step start: R0, p0, nu0, then the
     midpoint time and dt/2.
     """
-    hd = ctx[19]
-    bx = rx + hd * (ctx[12] + ctx[16] * rz - ctx[17] * ry)
-    by = ry + hd * (ctx[13] + ctx[17] * rx - ctx[15] * rz)
-    bz = rz + hd * (ctx[14] + ctx[15] * ry - ctx[16] * rx)
-    return (ctx[9] + ctx[0] * bx + ctx[1] * by + ctx[2] * bz,
-            ctx[10] + ctx[3] * bx + ctx[4] * by + ctx[5] * bz,
-            ctx[11] + ctx[6] * bx + ctx[7] * by + ctx[8] * bz)
+    hd = ctx[CTX_HALF_DT]
+    bx = rx + hd * (ctx[CTX_U] + ctx[CTX_Q] * rz - ctx[CTX_R] * ry)
+    by = ry + hd * (ctx[CTX_V] + ctx[CTX_R] * rx - ctx[CTX_P] * rz)
+    bz = rz + hd * (ctx[CTX_W] + ctx[CTX_P] * ry - ctx[CTX_Q] * rx)
+    return (ctx[CTX_X] + ctx[CTX_R00] * bx + ctx[CTX_R01] * by + ctx[CTX_R02] * bz,
+            ctx[CTX_Y] + ctx[CTX_R10] * bx + ctx[CTX_R11] * by + ctx[CTX_R12] * bz,
+            ctx[CTX_Z] + ctx[CTX_R20] * bx + ctx[CTX_R21] * by + ctx[CTX_R22] * bz)
 
 
 @njit(cache=True, nogil=True)
 def hold_context(x, t, dt, ctx):
-    """Fill ``ctx`` (20,) for :func:`held_point` from the state ``x`` at the step start t, step dt."""
-    cf, sf, ct, st, cp, sp = euler_trig_inline(x[3], x[4], x[5])
-    ctx[0], ctx[1], ctx[2], ctx[3], ctx[4], ctx[5], ctx[6], ctx[7], ctx[8] = rzyx_terms_inline(cf, sf, ct, st, cp, sp)
+    """Fill ``ctx`` (N_CTX,) for :func:`held_point` from the state ``x`` at the step start t, step dt (not k_max)."""
+    cf, sf, ct, st, cp, sp = euler_trig_inline(x[IPHI], x[ITHETA], x[IPSI])
+    (ctx[CTX_R00], ctx[CTX_R01], ctx[CTX_R02], ctx[CTX_R10], ctx[CTX_R11], ctx[CTX_R12], ctx[CTX_R20], ctx[CTX_R21],
+     ctx[CTX_R22]) = rzyx_terms_inline(cf, sf, ct, st, cp, sp)
     for j in range(3):
-        ctx[9 + j] = x[j]
+        ctx[CTX_X + j] = x[IX + j]
     for j in range(6):
-        ctx[12 + j] = x[6 + j]
-    ctx[18] = t + 0.5 * dt
-    ctx[19] = 0.5 * dt
+        ctx[CTX_U + j] = x[IU + j]
+    ctx[CTX_T] = t + 0.5 * dt
+    ctx[CTX_HALF_DT] = 0.5 * dt
 
 
 class LineSet(NamedTuple):
@@ -254,25 +270,29 @@ def _attach_struts(model, rows: np.ndarray, line_of: np.ndarray, att: np.ndarray
 
 @njit(cache=True, nogil=True)
 def line_scratch(sea, i, n_pts):
-    """Per-craft scratch of the row sampler: (pre (4, N), k_max in cnow[20], scr (9, N), pbuf (P, 5), cnow (21,))."""
+    """Per-craft scratch of the row sampler, the tuple ``ln`` (fields ``LN_*``).
+
+    (pre (4, N), scr (9, N), buf (P, N_SB): the sea sampled now, now (N_CTX,): the current state's
+    point context, with k_max of the rows at ``CTX_KMAX``).
+    """
     n_comp = sea.amp.shape[1]
     pre = np.empty((4, n_comp))
-    cnow = np.zeros(21)
+    cnow = np.zeros(N_CTX)
     if sea.mode == MODE_COMPONENTS and n_comp >= _FAST_ROW_MIN:
-        cnow[20] = line_constants(sea.amp, sea.omega, sea.kx, sea.ky, i, pre)
-    return pre, np.empty((9, n_comp)), np.zeros((n_pts, 5)), cnow
+        cnow[CTX_KMAX] = line_constants(sea.amp, sea.omega, sea.kx, sea.ky, i, pre)
+    return pre, np.empty((9, n_comp)), np.zeros((n_pts, N_SB)), cnow
 
 
 @njit(inline="always")
 def ned_offset(c, dx, dy, dz):
     """NED image of the body offset (dx, dy, dz) [m] under the affine map of :func:`held_point`."""
-    hd = c[19]
-    bx = dx + hd * (c[16] * dz - c[17] * dy)
-    by = dy + hd * (c[17] * dx - c[15] * dz)
-    bz = dz + hd * (c[15] * dy - c[16] * dx)
-    return (c[0] * bx + c[1] * by + c[2] * bz,
-            c[3] * bx + c[4] * by + c[5] * bz,
-            c[6] * bx + c[7] * by + c[8] * bz)
+    hd = c[CTX_HALF_DT]
+    bx = dx + hd * (c[CTX_Q] * dz - c[CTX_R] * dy)
+    by = dy + hd * (c[CTX_R] * dx - c[CTX_P] * dz)
+    bz = dz + hd * (c[CTX_P] * dy - c[CTX_Q] * dx)
+    return (c[CTX_R00] * bx + c[CTX_R01] * by + c[CTX_R02] * bz,
+            c[CTX_R10] * bx + c[CTX_R11] * by + c[CTX_R12] * bz,
+            c[CTX_R20] * bx + c[CTX_R21] * by + c[CTX_R22] * bz)
 
 
 @njit(inline="always")
@@ -284,52 +304,52 @@ def fill_line(sea, i, L, lines, pre, scr, c, buf, dz_att, zeta_only):
     and spacing follow from the same affine map as each point's. ``scr[6:9]`` must hold the shift
     factors of ``lines.att_shift`` (:func:`~hydrofoil_env.sea.spectral.shift_phasors`) if the row
     has attached points; ``dz_att`` is the NED z of that shift [m]. ``zeta_only``: a row at or above
-    the mean surface gets the elevation only (``buf[., 4] = 2``, see :func:`hull_row_velocities`).
+    the mean surface gets the elevation only (``buf[., SB_FLAG] = 2``, see :func:`hull_row_velocities`).
     """
     g = lines.geo
     p0x, p0y, p0z = held_point(c, g[L, 0], g[L, 1], g[L, 2])
     sx, sy, sz = ned_offset(c, g[L, 3], g[L, 4], g[L, 5])
     m = lines.rows[L, 0]
-    components_line_row_attached(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, i, c[18], p0x, p0y, p0z, sx, sy, sz,
-                                 pre, c[20], scr, buf, lines.rows[L, 1:1 + m], lines.att[L, 1:1 + m], dz_att,
+    components_line_row_attached(sea.amp, sea.omega, sea.kx, sea.ky, sea.phase, i, c[CTX_T], p0x, p0y, p0z, sx, sy,
+                                 sz, pre, c[CTX_KMAX], scr, buf, lines.rows[L, 1:1 + m], lines.att[L, 1:1 + m], dz_att,
                                  zeta_only)
 
 
 @njit(cache=True, nogil=True)
 def hull_row_velocities(sea, i, L, lines, ln, c, buf):
-    """Add the orbital velocities to row L of ``buf`` sampled with the elevation only (``buf[., 4] == 2``).
+    """Add the orbital velocities to row L of ``buf`` sampled with the elevation only (``buf[., SB_FLAG] == 2``).
 
     The hull stations need them only where the keel is immersed, which is rare: the row is sampled
     again in full (same context ``c``) and only its velocities are taken, so the elevation (and the
     contact decision made from it) stays that of the first pass.
     """
-    tmp = np.zeros((buf.shape[0], 5))
+    tmp = np.zeros((buf.shape[0], N_SB))
     zeta_only = buf.shape[0] < 0  # False, typed bool: a literal would compile a second row sampler
-    fill_line(sea, i, L, lines, ln[0], ln[1], c, tmp, 0.0, zeta_only)
+    fill_line(sea, i, L, lines, ln[LN_PRE], ln[LN_SCR], c, tmp, 0.0, zeta_only)
     for a in range(lines.rows[L, 0]):
         r = lines.rows[L, 1 + a]
-        buf[r, 1] = tmp[r, 1]
-        buf[r, 2] = tmp[r, 2]
-        buf[r, 3] = tmp[r, 3]
-        buf[r, 4] = 1.0
+        buf[r, SB_VN] = tmp[r, SB_VN]
+        buf[r, SB_VE] = tmp[r, SB_VE]
+        buf[r, SB_VD] = tmp[r, SB_VD]
+        buf[r, SB_FLAG] = 1.0
 
 
 @njit(cache=True, nogil=True)
 def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx, lines, ln, use_lines):
-    """Sample the sea of every point this evaluation reads, into ``hold`` (held) or ``ln[2]`` (now).
+    """Sample the sea of every point this evaluation reads, into ``hold`` (held) or ``ln[LN_BUF]`` (now).
 
     One call per derivative evaluation, before the strip, strut and hull loops, which then only read
     rows (zeta, v_n, v_e, v_d, filled) of that buffer. Keeping the per-point work out of inlined
     helpers that take the sea view matters: numba reference-counts every array of a tuple bound to
-    an inlined function's argument, which cost ~70 % of a calm-water evaluation. ``ln[3]`` holds the
+    an inlined function's argument, which cost ~70 % of a calm-water evaluation. ``ln[LN_NOW]`` holds the
     current state's :func:`held_point` context (R, p, dt/2 = 0, time). Points: strips, struts (at
     ``T_ZSAMPLE``) and the hull stations that could touch the water (``z_keel + zeta_bound >= 0``,
-    every one if ``full``). Held mode samples a point once per step (flag ``hold[j, 4]``) at the
+    every one if ``full``). Held mode samples a point once per step (flag ``hold[j, SB_FLAG]``) at the
     step midpoint and its :func:`held_point` prediction; otherwise at the current time and point
     ``p + R r``. Points on a row (``use_lines``) are sampled with their row (:func:`fill_line`).
     """
-    buf = hold if held else ln[2]
-    cn = ln[3]
+    buf = hold if held else ln[LN_BUF]
+    cn = ln[LN_NOW]
     line_of = lines.line_of
     amp = sea.amp
     fast = sea.mode == MODE_COMPONENTS and amp.shape[1] >= _FAST_ROW_MIN
@@ -339,7 +359,7 @@ def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx,
     shifted = False
     dz_att = 0.0
     for j in range(ns + nt + hull.shape[0]):
-        if buf[j, 4] != 0.0:
+        if buf[j, SB_FLAG] != 0.0:
             continue
         if j < ns:
             rx, ry, rz = strip[j, S_X], strip[j, S_Y], strip[j, S_Z]
@@ -347,7 +367,7 @@ def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx,
             rx, ry, rz = strut[j - ns, T_X], strut[j - ns, T_Y], strut[j - ns, T_ZSAMPLE]
         else:
             rx, ry, rz = hull[j - ns - nt, H_X], 0.0, hull[j - ns - nt, H_Z]
-            if hull_out_of_reach(cn[11] + cn[6] * rx + cn[8] * rz, zeta_bound, full):
+            if hull_out_of_reach(cn[CTX_Z] + cn[CTX_R20] * rx + cn[CTX_R22] * rz, zeta_bound, full):
                 continue
         if use_lines and line_of[j] >= 0:
             L = line_of[j]
@@ -356,31 +376,32 @@ def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx,
                 shifted = True
                 a = lines.att_shift
                 dx, dy, dz_att = ned_offset(c, a[0], a[1], a[2])
-                shift_phasors(sea.kx, sea.ky, ln[0], i, dx, dy, dz_att, ln[1])
-            fill_line(sea, i, L, lines, ln[0], ln[1], c, buf, dz_att, lines.rows[L, 1] >= ns + nt)  # hull: zeta
+                shift_phasors(sea.kx, sea.ky, ln[LN_PRE], i, dx, dy, dz_att, ln[LN_SCR])
+            hull_row = lines.rows[L, 1] >= ns + nt  # the hull row: zeta only
+            fill_line(sea, i, L, lines, ln[LN_PRE], ln[LN_SCR], c, buf, dz_att, hull_row)
             continue
         if calm:
             zeta, vn, ve, vd = 0.0, 0.0, 0.0, 0.0
         else:
             if held:
                 sx, sy, sz = held_point(ctx, rx, ry, rz)
-                ts = ctx[18]
+                ts = ctx[CTX_T]
             elif j < ns + nt:
-                sx = cn[9] + cn[0] * rx + cn[1] * ry + cn[2] * rz
-                sy = cn[10] + cn[3] * rx + cn[4] * ry + cn[5] * rz
-                sz = cn[11] + cn[6] * rx + cn[7] * ry + cn[8] * rz
-                ts = cn[18]
+                sx = cn[CTX_X] + cn[CTX_R00] * rx + cn[CTX_R01] * ry + cn[CTX_R02] * rz
+                sy = cn[CTX_Y] + cn[CTX_R10] * rx + cn[CTX_R11] * ry + cn[CTX_R12] * rz
+                sz = cn[CTX_Z] + cn[CTX_R20] * rx + cn[CTX_R21] * ry + cn[CTX_R22] * rz
+                ts = cn[CTX_T]
             else:  # the hull stations' own expression (y = 0 dropped), as before
-                sx = cn[9] + cn[0] * rx + cn[2] * rz
-                sy = cn[10] + cn[3] * rx + cn[5] * rz
-                sz = cn[11] + cn[6] * rx + cn[8] * rz
-                ts = cn[18]
+                sx = cn[CTX_X] + cn[CTX_R00] * rx + cn[CTX_R02] * rz
+                sy = cn[CTX_Y] + cn[CTX_R10] * rx + cn[CTX_R12] * rz
+                sz = cn[CTX_Z] + cn[CTX_R20] * rx + cn[CTX_R22] * rz
+                ts = cn[CTX_T]
             if fast:
                 zeta, vn, ve, vd = _fast_row(amp, sea.omega, sea.kx, sea.ky, sea.phase, i, ts, sx, sy, sz)
             else:
                 zeta, vn, ve, vd = sea_sample(sea, i, ts, sx, sy, sz, rx, ry)
-        buf[j, 0] = zeta
-        buf[j, 1] = vn
-        buf[j, 2] = ve
-        buf[j, 3] = vd
-        buf[j, 4] = 1.0
+        buf[j, SB_ZETA] = zeta
+        buf[j, SB_VN] = vn
+        buf[j, SB_VE] = ve
+        buf[j, SB_VD] = vd
+        buf[j, SB_FLAG] = 1.0

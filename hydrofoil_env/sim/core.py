@@ -58,6 +58,7 @@ from ..craft.layout import (
     A_STRUT_VENT,
     A_STRUT_VENT_COUNT,
     I_DELTA,
+    N_FIXED_DIAG,
     n_diag,
 )
 from ..craft.model import (
@@ -70,6 +71,7 @@ from ..craft.model import (
     T_VBETA,
     CraftModel,
 )
+from ..craft.sampling import CTX_KMAX, LN_NOW, N_CTX, N_SB, SB_FLAG
 from ..sea.core_view import MODE_COMPONENTS, SeaView
 from ..validation import check_range
 from .state import CoreState, layout, validate_command, validate_state
@@ -181,13 +183,13 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
     ks = np.empty((5, nx))
     xs = np.empty(nx)
     work = np.empty(2 * ns + 7)
-    diag = np.empty(43 + 2 * ns)
+    diag = np.empty(N_FIXED_DIAG + 2 * ns)
     n_pts = ns + 3 + model.hull.shape[0]
-    hold = np.zeros((n_pts, 5))
+    hold = np.zeros((n_pts, N_SB))
     ln = line_scratch(sea, i, n_pts)
     use_lines = sea.mode == MODE_COMPONENTS and sea.amp.shape[1] >= _FAST_ROW_MIN and lines.rows[0, 0] > 0
-    ctx = np.zeros(21)
-    ctx[20] = ln[3][20]  # k_max of the rows' sampler
+    ctx = np.zeros(N_CTX)
+    ctx[CTX_KMAX] = ln[LN_NOW][CTX_KMAX]  # k_max of the rows' sampler
     h = 0.5 * dt
     # one call site for the (inlined) derivative, so numba compiles its body once: stages 0-3, stage 0
     # again if a flag changed, (held sea, recording) stage 4 = the diagnostics at the step start with the
@@ -200,7 +202,7 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
         if not last and held and (s == 0 or not hold_call):
             hold_context(x, t, dt * n_steps if hold_call else dt, ctx)
             for j in range(n_pts):
-                hold[j, 4] = 0.0
+                hold[j, SB_FLAG] = 0.0
         stage = 5 if last else 0
         checked = False
         while True:
