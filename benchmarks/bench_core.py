@@ -81,7 +81,7 @@ def _time_rows(model, tr, kind, n, dt, seconds, quick, repeat, sampling="stage")
         out = advance(model, st, tr.command, view, 0.0, dt, steps, zeta_bound=zb, **kw)
         best_wall = min(best_wall, time.perf_counter() - w0)
         best_cpu = min(best_cpu, time.process_time() - c0)
-        assert np.isfinite(out.x).all()
+        assert np.isfinite(out.state.x).all()
     wall, cpu = best_wall, best_cpu
     return {"sea": kind, "n": n, "sea_sampling": sampling, "physics_steps_per_s": n * steps / wall,
             "cpu_steps_per_s": n * steps / cpu, "steps": steps, "wall_s": wall, "cpu_s": cpu, "dt": dt, "note": note}

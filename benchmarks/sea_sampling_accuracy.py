@@ -74,7 +74,8 @@ def regular_order(model, mode: str):
     cmd[3] = 0.5 * DEG
     idx = [2, 3, 4, 6, 7, 8, 9, 10, 11]
     dts = [0.02, 0.01, 0.005, 0.0025]
-    xs = [advance(model, st, cmd, sea, 0.0, dt, int(round(2.0 / dt)), sea_sampling=mode).x[0, idx] for dt in dts]
+    xs = [advance(model, st, cmd, sea, 0.0, dt, int(round(2.0 / dt)), sea_sampling=mode).state.x[0, idx]
+          for dt in dts]
     errs = [float(np.abs(a - b).max()) for a, b in zip(xs[:-1], xs[1:], strict=True)]
     orders = [float(np.log2(a / b)) for a, b in zip(errs[:-1], errs[1:], strict=True)]
     return {"dt": dts[:-1], "max_diff_to_half_dt": errs, "observed_order": orders}

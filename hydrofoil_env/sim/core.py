@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import os
 from concurrent.futures import ThreadPoolExecutor
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -78,7 +79,8 @@ from .state import CoreState, layout, validate_command, validate_state
 
 _CPUS = os.cpu_count() or 1  # os.cpu_count() costs ~6 us per call
 
-__all__ = ["PHYSICS_DT", "SEA_SAMPLINGS", "advance", "advance_final", "evaluate", "sea_bound", "step"]
+__all__ = ["PHYSICS_DT", "SEA_SAMPLINGS", "Advanced", "Records", "advance", "advance_final", "evaluate", "sea_bound",
+           "step"]
 
 PHYSICS_DT = 0.025
 """The default physics (RK4) step [s] of ``simulate``, the environment and ``hydrofoil-eval``.
@@ -435,10 +437,26 @@ def _held(sea_sampling: str) -> tuple[bool, bool]:
     raise ValueError(f"sea_sampling must be one of {SEA_SAMPLINGS}, got {sea_sampling!r}")
 
 
+class Records(NamedTuple):
+    """Per-step records of :func:`advance` with ``record``: row s is the start of step s (time t + s dt)."""
+
+    x: np.ndarray  # (n, n_steps, NX) state
+    aux: np.ndarray  # (n, n_steps, NA) flags
+    diag: np.ndarray  # (n, n_steps, ND) diagnostics (sea sampled at that instant, as evaluate)
+
+
+class Advanced(NamedTuple):
+    """What :func:`advance` returns, whatever its flags: the fields not asked for are ``None``."""
+
+    state: CoreState  # the new state of the n craft
+    records: Records | None  # with ``record``
+    final_diag: np.ndarray | None  # with ``final_diag``: (n, ND) diagnostics of the end state
+
+
 def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaView, t: float | np.ndarray,
             dt: float, n_steps: int, *, record: bool = False, zeta_bound: np.ndarray | None = None,
             parallel: bool | None = None, validate: bool = True, sea_sampling: str = "stage",
-            final_diag: bool = False, t_final: float | np.ndarray | None = None):
+            final_diag: bool = False, t_final: float | np.ndarray | None = None) -> Advanced:
     """Advance n craft by ``n_steps`` fixed RK4 steps with the command held.
 
     Args:
@@ -449,8 +467,8 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
         t: Start time [s] (scalar or (n,)).
         dt: Physics step [s].
         n_steps: Number of steps (>= 0).
-        record: Also return the per-step records (x, aux, diag) at the start of each step (the
-            diagnostics always with the sea sampled at that instant, as :func:`evaluate`).
+        record: Also return the per-step :class:`Records` (x, aux, diag) at the start of each step
+            (the diagnostics always with the sea sampled at that instant, as :func:`evaluate`).
         zeta_bound: Optional precomputed :func:`sea_bound` (saves work when called repeatedly).
         parallel: Split the batch over the cores in threads (default: n >= 16).
         validate: Check state and command (cheap; turn off only in trusted inner loops).
@@ -461,9 +479,9 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
         t_final: Time of the end-state diagnostics [s] (scalar or (n,); default ``t + n_steps dt``).
 
     Returns:
-        The new :class:`CoreState`; ``(state, (rec_x, rec_aux, rec_diag))`` if ``record``; with
-        ``final_diag`` the end-state diagnostics are appended: ``(state, diag)`` or
-        ``(state, records, diag)``.
+        :class:`Advanced` ``(state, records, final_diag)``: the new :class:`CoreState`, the
+        :class:`Records` if ``record`` (else ``None``) and the end-state diagnostics if
+        ``final_diag`` (else ``None``).
     """
     held, hold_call = _held(sea_sampling)
     if validate:
@@ -489,6 +507,7 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
     rec_x = np.empty((n, m, lay.n_state))
     rec_aux = np.empty((n, m, lay.n_aux))
     rec_diag = np.empty((n, m, lay.n_diag))
+    fin_diag = None
     if final_diag:
         t_fin = tt + int(n_steps) * float(dt) if t_final is None else _times(t_final, n)
         fin_xdot = np.empty((n, lay.n_state))
@@ -498,11 +517,7 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
     else:
         _run(model, sea, x, u, aux, tt, float(dt), int(n_steps), zb, rec_x, rec_aux, rec_diag, bool(record),
              parallel, held, hold_call=hold_call)
-    new = CoreState(x, aux)
-    out = (new, (rec_x, rec_aux, rec_diag)) if record else (new,)
-    if final_diag:
-        out = (*out, fin_diag)
-    return out if len(out) > 1 else new
+    return Advanced(CoreState(x, aux), Records(rec_x, rec_aux, rec_diag) if record else None, fin_diag)
 
 
 def advance_final(model: CraftModel, x: np.ndarray, aux: np.ndarray, u: np.ndarray, sea: SeaView, t: np.ndarray,
@@ -530,8 +545,8 @@ def advance_final(model: CraftModel, x: np.ndarray, aux: np.ndarray, u: np.ndarr
 
 def step(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaView, t: float | np.ndarray,
          dt: float, *, sea_sampling: str = "stage") -> CoreState:
-    """One RK4 step of n craft (see :func:`advance`)."""
-    return advance(model, state, command, sea, t, dt, 1, sea_sampling=sea_sampling)
+    """One RK4 step of n craft (see :func:`advance`): the new state."""
+    return advance(model, state, command, sea, t, dt, 1, sea_sampling=sea_sampling).state
 
 
 def evaluate(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaView,

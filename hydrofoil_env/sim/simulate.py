@@ -213,11 +213,11 @@ def simulate(craft: CraftParams | CraftModel, sea: object, command: np.ndarray |
         u_last = u
         if k1 <= k0:
             return
-        st, (rx, ra, rd) = advance(model, st, u, view, t0 + k0 * dt, dt, k1 - k0, record=True, zeta_bound=zb,
-                                   parallel=parallel, validate=False, sea_sampling=sea_sampling)
-        xs[:, k0:k1] = rx
-        auxs[:, k0:k1] = ra
-        diags[:, k0:k1] = rd
+        st, rec, _ = advance(model, st, u, view, t0 + k0 * dt, dt, k1 - k0, record=True, zeta_bound=zb,
+                             parallel=parallel, validate=False, sea_sampling=sea_sampling)
+        xs[:, k0:k1] = rec.x
+        auxs[:, k0:k1] = rec.aux
+        diags[:, k0:k1] = rec.diag
         cmds[:, k0:k1] = u[:, None, :]
 
     live = callable(command)

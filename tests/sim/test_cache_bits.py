@@ -50,9 +50,9 @@ for sea in ("spectral", "shaped_noise"):
     h = []
     for k in range(50):  # 100 RK4 steps of 0.025 s in 2-step calls, varied flap commands
         cmd = tr.command + np.r_[rng.uniform(-0.05, 0.05, 4), 0.0]
-        state = advance(model, state, cmd, view, 0.05 * k, 0.025, 2, sea_sampling="call")
+        state = advance(model, state, cmd, view, 0.05 * k, 0.025, 2, sea_sampling="call").state
         h += [state.x, state.aux]
-    _, (rx, _, rd) = advance(model, state, tr.command, view, 2.5, 0.025, 4, record=True, sea_sampling="step")
+    _, (rx, _, rd), _ = advance(model, state, tr.command, view, 2.5, 0.025, 4, record=True, sea_sampling="step")
     print("PART rollout_" + sea, digest(*h, rx, rd))
 """
 

@@ -26,7 +26,7 @@ def test_emerged_strips_lose_lift_and_broach_is_recorded(model, trimmed):
     _, d_sym = evaluate(model, CoreState(np.where(np.arange(x.shape[1]) == 3, 0.0, x), st.aux), trimmed.command,
                         calm_view(1))
     assert d[0, 3] < d_sym[0, 3] - 1e4
-    new = advance(model, st, trimmed.command, calm_view(1), 0.0, 0.01, 1)
+    new = advance(model, st, trimmed.command, calm_view(1), 0.0, 0.01, 1).state
     assert new.aux[0, A_BROACH_NOW] == 1.0 and new.aux[0, A_BROACH_COUNT] == 1.0
     assert new.aux[0, A_BROACH_NOW + 1] == 0.0 and new.aux[0, A_BROACH_NOW + 2] == 0.0
 
@@ -52,7 +52,7 @@ def test_hull_contact_force_and_event(model, trimmed):
     assert d[0, D_KEEL_CLEAR] < -0.7
     assert tau[2] < -1e5  # upward (body -z) support, > 100 kN
     assert tau[0] < -1e3  # drag: speed loss
-    new = advance(model, st, trimmed.command, calm_view(1), 0.0, 0.01, 1)
+    new = advance(model, st, trimmed.command, calm_view(1), 0.0, 0.01, 1).state
     assert new.aux[0, A_HULL_NOW] == 1.0 and new.aux[0, A_HULL_COUNT] == 1.0
     traj = simulate(model, calm_view(1), trimmed.command, 3.0, 0.01, initial=st)
     assert traj.hull_contact[0, 0]
@@ -70,7 +70,7 @@ def test_strut_ventilation_hysteresis(model, trimmed):
     x[0, 7] = 20.578 * np.tan(12 * DEG_)  # 12 deg sideslip > 8 deg inception
     st = CoreState(x, trimmed.state.aux)
     _, d_wet = evaluate(model, st, trimmed.command, calm_view(1))
-    new = advance(model, st, trimmed.command, calm_view(1), 0.0, 0.001, 1)
+    new = advance(model, st, trimmed.command, calm_view(1), 0.0, 0.001, 1).state
     assert (new.aux[0, A_STRUT_VENT:A_STRUT_VENT + 3] == 1.0).all()
     assert (new.aux[0, A_STRUT_VENT_COUNT:A_STRUT_VENT_COUNT + 3] == 1.0).all()
     _, d_vent = evaluate(model, CoreState(x, new.aux), trimmed.command, calm_view(1))
@@ -79,12 +79,12 @@ def test_strut_ventilation_hysteresis(model, trimmed):
     # hysteresis: at 6 deg (below inception, above re-wetting at 4 deg) it stays ventilated ...
     x6 = x.copy()
     x6[0, 7] = 20.578 * np.tan(6 * DEG_)
-    s6 = advance(model, CoreState(x6, new.aux), trimmed.command, calm_view(1), 0.0, 0.001, 1)
+    s6 = advance(model, CoreState(x6, new.aux), trimmed.command, calm_view(1), 0.0, 0.001, 1).state
     assert (s6.aux[0, A_STRUT_VENT:A_STRUT_VENT + 3] == 1.0).all()
     # ... and re-wets at 2 deg
     x2 = x.copy()
     x2[0, 7] = 20.578 * np.tan(2 * DEG_)
-    s2 = advance(model, CoreState(x2, new.aux), trimmed.command, calm_view(1), 0.0, 0.001, 1)
+    s2 = advance(model, CoreState(x2, new.aux), trimmed.command, calm_view(1), 0.0, 0.001, 1).state
     assert (s2.aux[0, A_STRUT_VENT:A_STRUT_VENT + 3] == 0.0).all()
 
 

@@ -9,7 +9,7 @@ from hydrofoil_env.sim import CoreState, advance
 
 
 def _run(model, state, cmd, sea, dt, duration):
-    return advance(model, state, cmd, sea, 0.0, dt, int(round(duration / dt))).x[0]
+    return advance(model, state, cmd, sea, 0.0, dt, int(round(duration / dt))).state.x[0]
 
 
 def test_rk4_fourth_order(model, trimmed):
@@ -54,14 +54,14 @@ def test_batch_of_64_equals_64_single_runs(model, trimmed):
     aux = np.repeat(trimmed.state.aux, n, axis=0)
     cmd = np.repeat(trimmed.command[None], n, axis=0)
     cmd[:, :4] += rng.uniform(-0.02, 0.02, (n, 4))
-    batch, (rx, ra, rd) = advance(model, CoreState(x, aux), cmd, sea, 0.0, 0.01, 200, record=True)
+    batch, (rx, ra, rd), _ = advance(model, CoreState(x, aux), cmd, sea, 0.0, 0.01, 200, record=True)
     for i in range(n):
         one = components_view(*(f[i:i + 1] for f in sea[1:6]))
-        single, (sx, sa, sd) = advance(model, CoreState(x[i:i + 1], aux[i:i + 1]), cmd[i], one, 0.0, 0.01, 200,
-                                       record=True)
+        single, (sx, sa, sd), _ = advance(model, CoreState(x[i:i + 1], aux[i:i + 1]), cmd[i], one, 0.0, 0.01, 200,
+                                          record=True)
         assert np.array_equal(single.x[0], batch.x[i])
         assert np.array_equal(single.aux[0], batch.aux[i])
         assert np.array_equal(sd[0], rd[i])
     # the threaded split and the serial loop agree bit for bit too
-    serial = advance(model, CoreState(x, aux), cmd, sea, 0.0, 0.01, 200, parallel=False)
+    serial = advance(model, CoreState(x, aux), cmd, sea, 0.0, 0.01, 200, parallel=False).state
     assert np.array_equal(serial.x, batch.x)

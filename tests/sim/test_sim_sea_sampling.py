@@ -6,7 +6,7 @@ from conftest import random_head_seas, regular_head_sea
 
 from hydrofoil_env.constants import DEG
 from hydrofoil_env.sea.core_view import components_view
-from hydrofoil_env.sim import CoreState, advance, evaluate
+from hydrofoil_env.sim import Advanced, CoreState, advance, evaluate
 
 
 def _state(trimmed):
@@ -17,7 +17,7 @@ def _state(trimmed):
 
 
 def _run(model, state, cmd, sea, dt, duration, mode):
-    return advance(model, state, cmd, sea, 0.0, dt, int(round(duration / dt)), sea_sampling=mode).x[0]
+    return advance(model, state, cmd, sea, 0.0, dt, int(round(duration / dt)), sea_sampling=mode).state.x[0]
 
 
 def test_step_mode_is_second_order_and_close_to_stage(model, trimmed):
@@ -38,8 +38,8 @@ def test_step_mode_is_second_order_and_close_to_stage(model, trimmed):
 def test_step_mode_calm_water_equals_stage(model, trimmed):
     """With no waves there is nothing to hold: both modes give the same numbers."""
     sea = components_view(*(np.zeros((1, 0)) for _ in range(5)))
-    a = advance(model, _state(trimmed), trimmed.command, sea, 0.0, 0.01, 100, sea_sampling="stage")
-    b = advance(model, _state(trimmed), trimmed.command, sea, 0.0, 0.01, 100, sea_sampling="step")
+    a = advance(model, _state(trimmed), trimmed.command, sea, 0.0, 0.01, 100, sea_sampling="stage").state
+    b = advance(model, _state(trimmed), trimmed.command, sea, 0.0, 0.01, 100, sea_sampling="step").state
     assert np.array_equal(a.x, b.x) and np.array_equal(a.aux, b.aux)
 
 
@@ -47,7 +47,7 @@ def _calls(model, state, cmd, sea, dt, n_per_call, duration):
     """x after ``duration`` of calls of ``n_per_call`` steps each with ``sea_sampling="call"``."""
     st = state
     for k in range(int(round(duration / (dt * n_per_call)))):
-        st = advance(model, st, cmd, sea, k * n_per_call * dt, dt, n_per_call, sea_sampling="call")
+        st = advance(model, st, cmd, sea, k * n_per_call * dt, dt, n_per_call, sea_sampling="call").state
     return st.x[0]
 
 
@@ -56,8 +56,8 @@ def test_call_mode_is_step_mode_for_one_step_calls(model, trimmed):
     st = _state(trimmed)
     a, b = st, st
     for k in range(30):
-        a = advance(model, a, trimmed.command, sea, k * 0.01, 0.01, 1, sea_sampling="call")
-        b = advance(model, b, trimmed.command, sea, k * 0.01, 0.01, 1, sea_sampling="step")
+        a = advance(model, a, trimmed.command, sea, k * 0.01, 0.01, 1, sea_sampling="call").state
+        b = advance(model, b, trimmed.command, sea, k * 0.01, 0.01, 1, sea_sampling="step").state
     assert np.array_equal(a.x, b.x) and np.array_equal(a.aux, b.aux)
 
 
@@ -82,14 +82,17 @@ def test_final_diag_and_records_equal_evaluate(model, trimmed, mode):
     x = np.repeat(trimmed.state.x, n, axis=0)
     x[:, 2] += rng.uniform(-0.2, 0.2, n)
     st = CoreState(x, np.repeat(trimmed.state.aux, n, axis=0))
-    plain = advance(model, st, trimmed.command, sea, 0.3, 0.01, 50, sea_sampling=mode)
+    res = advance(model, st, trimmed.command, sea, 0.3, 0.01, 50, sea_sampling=mode)
+    assert isinstance(res, Advanced) and res.records is None and res.final_diag is None  # one return type
+    plain = res.state
     new, (rx, ra, rd), fin = advance(model, st, trimmed.command, sea, 0.3, 0.01, 50, sea_sampling=mode,
                                      record=True, final_diag=True)
     assert np.array_equal(plain.x, new.x) and np.array_equal(plain.aux, new.aux)  # recording changes nothing
     _, d_end = evaluate(model, new, trimmed.command, sea, 0.3 + 50 * 0.01)
     assert np.array_equal(fin, d_end)
-    s2, fin2 = advance(model, st, trimmed.command, sea, 0.3, 0.01, 50, sea_sampling=mode, final_diag=True,
-                       t_final=0.8)
+    s2, no_records, fin2 = advance(model, st, trimmed.command, sea, 0.3, 0.01, 50, sea_sampling=mode,
+                                   final_diag=True, t_final=0.8)
+    assert no_records is None
     assert np.array_equal(s2.x, new.x)
     assert np.array_equal(fin2, evaluate(model, new, trimmed.command, sea, 0.8)[1])
     # records: the diagnostics at each step start with the sea at that instant and the step's flags
@@ -100,7 +103,7 @@ def test_final_diag_and_records_equal_evaluate(model, trimmed, mode):
     for i in (0, 7, n - 1):
         one = components_view(*(f[i:i + 1] for f in sea[1:6]))
         si = advance(model, CoreState(x[i:i + 1], st.aux[i:i + 1]), trimmed.command, one, 0.3, 0.01, 50,
-                     sea_sampling=mode)
+                     sea_sampling=mode).state
         assert np.array_equal(si.x[0], new.x[i])
 
 
