@@ -15,6 +15,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from ..caches import IdentityMemo
 from ..constants import G
 from ..frames import euler_trig_inline, rzyx_terms_inline
 from ..sea.core_view import MODE_COMPONENTS, sea_at
@@ -203,7 +204,12 @@ def _runs(ids: list[int], r: np.ndarray, fixed: tuple[int, int], along: int, out
                 a += 1
 
 
-_LINE_CACHE: dict[tuple[int, int, int], tuple[np.ndarray, np.ndarray, np.ndarray, LineSet]] = {}
+_LINE_CACHE = IdentityMemo("craft.sampling._LINE_CACHE", 64)
+"""(model.strip, model.hull, model.strut) -> their :class:`LineSet` (:func:`point_lines`).
+
+Owner: this module. Keyed by the identity of the three arrays (a model's arrays are not changed in
+place once built). Lifetime: until 64 other models have been seen, or :func:`~hydrofoil_env.caches.clear_caches`; an
+entry keeps the three arrays alive."""
 
 
 def point_lines(model) -> LineSet:
@@ -213,10 +219,9 @@ def point_lines(model) -> LineSet:
     runs of at least ``LINE_MIN_POINTS`` points equally spaced to ``LINE_TOL``; struts above or
     below a strip-row point attached to it (:func:`_attach_struts`).
     """
-    key = (id(model.strip), id(model.hull), id(model.strut))
-    hit = _LINE_CACHE.get(key)
-    if hit is not None and hit[0] is model.strip and hit[1] is model.hull and hit[2] is model.strut:
-        return hit[3]
+    hit = _LINE_CACHE.lookup(model.strip, model.hull, model.strut)
+    if hit is not None:
+        return hit
     ns = model.strip.shape[0]
     n_pts = ns + 3 + model.hull.shape[0]
     r = np.zeros((n_pts, 3))
@@ -239,8 +244,7 @@ def point_lines(model) -> LineSet:
     att[:, 0] = 0
     shift = _attach_struts(model, rows, line_of, att)
     out = LineSet(line_of, rows, geo, att, shift)
-    _LINE_CACHE[key] = (model.strip, model.hull, model.strut, out)
-    return out
+    return _LINE_CACHE.store((model.strip, model.hull, model.strut), out)
 
 
 def _attach_struts(model, rows: np.ndarray, line_of: np.ndarray, att: np.ndarray) -> np.ndarray:

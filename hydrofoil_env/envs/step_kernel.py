@@ -16,6 +16,7 @@ import operator
 import numpy as np
 from numba import njit
 
+from ..caches import Memo
 from ..constants import DEG
 from ..craft.layout import (
     A_BROACH_NOW,
@@ -255,12 +256,16 @@ def info_views(fb: np.ndarray, bb: np.ndarray, keys: tuple[str, ...]) -> dict[st
     return out
 
 
-_ROW_PLANS: dict[tuple[str, ...], tuple] = {}
+_ROW_PLANS = Memo("envs.step_kernel._ROW_PLANS", 64)
+"""info keys (tuple of str) -> the plan of :func:`_row_plan`.
+
+Owner: this module. Lifetime: the 64 key tuples seen last (one per env configuration), or until
+:func:`~hydrofoil_env.caches.clear_caches`."""
 
 
 def _row_plan(keys: tuple[str, ...]) -> tuple:
     """(getter of the scalar values in key order from float + flag column, [(key, buffer 0/1, row, width)])."""
-    plan = _ROW_PLANS.get(keys)
+    plan = _ROW_PLANS.lookup(keys)
     if plan is None:
         idx, multi = [], []
         for k in keys:
@@ -269,7 +274,7 @@ def _row_plan(keys: tuple[str, ...]) -> tuple:
             idx.append(r if is_float else N_FLOAT + r)  # a placeholder for w > 1, replaced below
             if w > 1:
                 multi.append((k, 0 if is_float else 1, r, w))
-        plan = _ROW_PLANS[keys] = (operator.itemgetter(*idx), tuple(multi))
+        plan = _ROW_PLANS.store(keys, (operator.itemgetter(*idx), tuple(multi)))
     return plan
 
 

@@ -57,6 +57,7 @@ from dataclasses import KW_ONLY, InitVar, dataclass, field, fields
 
 import numpy as np
 
+from ..caches import Memo
 from ..constants import G
 from ..validation import check_choice, check_finite, check_range
 from .core_view import SeaView, components_view
@@ -81,7 +82,10 @@ from .spectral_kernels import (  # noqa: F401 - re-exported
 BINNINGS = ("equal_energy", "equal_width")
 """Frequency binnings of :class:`SpectralSea`."""
 
-_EDGE_CACHE: dict[tuple, np.ndarray] = {}
+_EDGE_CACHE = Memo("sea.spectral._EDGE_CACHE", 64)
+"""(spectrum key, energy, binning, count) -> read-only bin edges [rad/s] (:meth:`SpectralSea._bin_edges`).
+
+Owner: this module. Lifetime: the 64 keys seen last, or until :func:`~hydrofoil_env.caches.clear_caches`."""
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -185,11 +189,9 @@ class SpectralSea:
         which dominated an env reset.
         """
         key = (*self.spectrum.key, self.energy, self.binning, n_comp)
-        edges = _EDGE_CACHE.get(key)
+        edges = _EDGE_CACHE.lookup(key)
         if edges is None:
-            if len(_EDGE_CACHE) >= 64:
-                _EDGE_CACHE.pop(next(iter(_EDGE_CACHE)))
-            edges = _EDGE_CACHE[key] = _frozen(self._compute_bin_edges(n_comp))
+            edges = _EDGE_CACHE.store(key, _frozen(self._compute_bin_edges(n_comp)))
         return edges
 
     def _compute_bin_edges(self, n_comp: int) -> np.ndarray:

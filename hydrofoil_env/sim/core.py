@@ -45,6 +45,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from ..caches import IdentityMemo, register
 from ..craft.actuators import servo_saturated
 from ..craft.dynamics import _FAST_ROW_MIN, LineSet, derivative_inline, hold_context, line_scratch, point_lines
 from ..craft.layout import (
@@ -312,38 +313,39 @@ def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, r
                         rec_x[a:b], rec_aux[a:b], rec_diag[a:b], record, held, final, t_fin[a:b], fin_xdot[a:b],
                         fin_diag[a:b], lines, hold_call)
 
-    pool = _pool(workers)
+    pool = _POOL.get(workers)
     futures = [pool.submit(chunk, int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]
     for f in futures:
         f.result()
 
 
-_FLAT_MODELS: dict[int, tuple] = {}  # id(model) -> (model, tuple(model), tuple(point_lines(model)))
-_FLAT_SEAS: dict[int, tuple] = {}  # id(view) -> (view, tuple(view)), the last few views only
+_FLAT_MODELS = IdentityMemo("sim.core._FLAT_MODELS", 16)
+"""model -> (tuple(model), tuple(point_lines(model))) for :func:`_advance_flat`.
+
+Owner: this module. Lifetime: until 16 other models have been flown since, or
+:func:`~hydrofoil_env.caches.clear_caches`; an entry keeps its model alive. The tuples hold the
+model's own arrays, so in-place changes to them are seen."""
+_FLAT_SEAS = IdentityMemo("sim.core._FLAT_SEAS", 4)
+"""sea view -> tuple(view) for :func:`_advance_flat` (a view is immutable).
+
+Owner: this module. Lifetime: the last 4 views flown (views can be large, n x N components, and
+an entry keeps its view alive), or until :func:`~hydrofoil_env.caches.clear_caches`."""
 
 
 def _flat_model(model: CraftModel) -> tuple[tuple, tuple]:
-    """(tuple(model), tuple(point_lines(model))) for :func:`_advance_flat`, cached per model object.
-
-    The cache holds the model itself, so its id cannot be reused while cached; the tuples hold the
-    model's own arrays, so in-place changes to them are seen.
-    """
-    hit = _FLAT_MODELS.get(id(model))
-    if hit is None or hit[0] is not model:
-        if len(_FLAT_MODELS) >= 16:
-            _FLAT_MODELS.clear()
-        hit = _FLAT_MODELS[id(model)] = (model, tuple(model), tuple(point_lines(model)))
-    return hit[1], hit[2]
+    """(tuple(model), tuple(point_lines(model))) for :func:`_advance_flat`, cached per model object."""
+    hit = _FLAT_MODELS.lookup(model)
+    if hit is None:
+        hit = _FLAT_MODELS.store((model,), (tuple(model), tuple(point_lines(model))))
+    return hit
 
 
 def _flat_sea(sea: SeaView) -> tuple:
-    """tuple(sea) for :func:`_advance_flat`, cached for the last few view objects (a view is immutable)."""
-    hit = _FLAT_SEAS.get(id(sea))
-    if hit is None or hit[0] is not sea:
-        if len(_FLAT_SEAS) >= 4:  # views can be large (n x N components): keep few alive
-            _FLAT_SEAS.clear()
-        hit = _FLAT_SEAS[id(sea)] = (sea, tuple(sea))
-    return hit[1]
+    """tuple(sea) for :func:`_advance_flat`, cached for the last few view objects."""
+    hit = _FLAT_SEAS.lookup(sea)
+    if hit is None:
+        hit = _FLAT_SEAS.store((sea,), tuple(sea))
+    return hit
 
 
 def _runs_serial(n: int, parallel: bool | None = None) -> bool:
@@ -353,23 +355,42 @@ def _runs_serial(n: int, parallel: bool | None = None) -> bool:
     return not parallel or min(_CPUS, n) < 2
 
 
-_POOL: list = []  # [(workers, ThreadPoolExecutor)]: one persistent pool (thread start-up is ~0.1 ms per call)
+class _CorePool:
+    """The core's one persistent thread pool for the chunks of a batch (thread start-up is ~0.1 ms per call).
+
+    Owner: this module (``_POOL``). Lifetime: the process; it grows to the largest worker count asked
+    for (the old pool is shut down), is forgotten in a forked child (its threads do not exist there)
+    and is shut down by :func:`~hydrofoil_env.caches.clear_caches` (the next parallel call starts a new one; not while
+    another thread is running the core).
+    """
+
+    def __init__(self) -> None:
+        self._executor: ThreadPoolExecutor | None = None
+        self._workers = 0
+        register(self)
+
+    def get(self, workers: int) -> ThreadPoolExecutor:
+        """A pool of at least ``workers`` threads."""
+        if self._executor is None or self._workers < workers:
+            if self._executor is not None:
+                self._executor.shutdown(wait=False)
+            self._executor = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="hydrofoil-core")
+            self._workers = workers
+        return self._executor
+
+    def clear(self) -> None:
+        """Shut the pool down (running chunks finish)."""
+        if self._executor is not None:
+            self._executor.shutdown(wait=False)
+        self.forget()
+
+    def forget(self) -> None:
+        """Drop the pool without shutting it down (after a fork)."""
+        self._executor, self._workers = None, 0
 
 
-def _pool(workers: int) -> ThreadPoolExecutor:
-    if not _POOL or _POOL[0][0] < workers:
-        if _POOL:
-            _POOL.pop()[1].shutdown(wait=False)
-        _POOL.append((workers, ThreadPoolExecutor(max_workers=workers, thread_name_prefix="hydrofoil-core")))
-    return _POOL[0][1]
-
-
-def _forget_pool() -> None:
-    """After a fork the pool's threads do not exist in the child: start a new pool there."""
-    _POOL.clear()
-
-
-os.register_at_fork(after_in_child=_forget_pool)
+_POOL = _CorePool()
+os.register_at_fork(after_in_child=_POOL.forget)
 
 
 def _writeable(sea: SeaView) -> SeaView:

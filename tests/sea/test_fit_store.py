@@ -10,6 +10,7 @@ import warnings
 import numpy as np
 import pytest
 
+from hydrofoil_env.caches import Memo
 from hydrofoil_env.sea import fit_store
 from hydrofoil_env.sea import shaped_noise as sn
 from hydrofoil_env.sea.sea_states import resolve_spectrum
@@ -23,7 +24,7 @@ FIELDS = snfit._ARRAY_FIELDS
 def cache(tmp_path, monkeypatch):
     """An empty user cache and an empty per-process memo."""
     monkeypatch.setenv("HYDROFOIL_CACHE_DIR", str(tmp_path / "cache"))
-    monkeypatch.setattr(snfit, "_FITS", {})
+    monkeypatch.setattr(snfit, "_FITS", Memo("test", 32, register=False))
     monkeypatch.setattr(fit_store, "_WARNED", set())
     return fit_store.cache_dir()
 
@@ -97,7 +98,7 @@ def test_an_unwritable_cache_warns_and_still_fits(tmp_path, monkeypatch):
     blocker = tmp_path / "a-file"
     blocker.write_text("")
     monkeypatch.setenv("HYDROFOIL_CACHE_DIR", str(blocker))  # a file: the directory cannot be made
-    monkeypatch.setattr(snfit, "_FITS", {})
+    monkeypatch.setattr(snfit, "_FITS", Memo("test", 32, register=False))
     monkeypatch.setattr(fit_store, "_WARNED", set())
     with pytest.warns(RuntimeWarning, match="HYDROFOIL_CACHE_DIR"):
         fit = sn.fit_shaped_noise(SEA, speed=15.0, heading=0.2, n_pole_pairs=4)

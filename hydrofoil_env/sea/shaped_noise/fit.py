@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize
 
+from ...caches import Memo
 from ...validation import check_finite, check_int, check_range
 from .. import fit_store
 from ..encounter import encounter_frequency, encounter_spectrum
@@ -357,19 +358,20 @@ def fit_shaped_noise(
         n_pole_pairs = check_int("n_pole_pairs", n_pole_pairs, 2, 8)
     speed_g, heading_g = fit_conditions(speed, heading)
     key = (*spectrum.key, speed_g, heading_g, depth, n_pole_pairs)
-    hit = _FITS.get(key)
+    hit = _FITS.lookup(key)
     if hit is None:
-        hit = _stored_fit(spectrum, speed_g, heading_g, depth, n_pole_pairs)
-        if len(_FITS) >= _FITS_MAX:
-            _FITS.pop(next(iter(_FITS)))
-        _FITS[key] = hit
+        hit = _FITS.store(key, _stored_fit(spectrum, speed_g, heading_g, depth, n_pole_pairs))
     return hit
 
 
-_FITS: dict[tuple, ShapedNoiseFit] = {}
 _FITS_MAX = 32
-"""Fits memoised per process (oldest dropped first), in front of the on-disk store; every sea of the
-same inputs in one process shares one set of filters."""
+_FITS = Memo("sea.shaped_noise.fit._FITS", _FITS_MAX)
+"""(spectrum key, speed, heading, depth, pole pairs) -> the shared read-only :class:`ShapedNoiseFit`.
+
+Owner: this module, in front of the on-disk store (:mod:`~hydrofoil_env.sea.fit_store`); every
+sea of the same inputs in one process shares one set of filters. Lifetime: the 32 fits used last
+(oldest dropped first), or until :func:`~hydrofoil_env.caches.clear_caches` (the next call reloads the same bits from
+the store)."""
 
 SPEED_STEP = 0.1
 """Speed grid of the fitted conditions [m/s] (see :func:`fit_conditions`)."""
