@@ -489,30 +489,39 @@ def components_craft(amp, omega, kx, ky, phase, t, pts):
     return zeta, vel
 
 
-@njit(cache=True, nogil=True)
-def components_craft_batch(amp, omega, kx, ky, phase, t, pts):
+def _craft_batch(name: str, parallel: bool, doc: str):
+    """The batched :func:`components_craft` kernel ``name``, its craft loop over ``range`` or ``prange``.
+
+    One body, two compiled functions. Each is a distinct function object whose ``__qualname__`` is
+    set to ``name`` before ``njit`` sees it, so numba names its cache files after ``name`` (not after
+    this factory) and the two never share an index; their closure cell (``range`` / ``prange``) is
+    part of numba's cache key as well.
+    """
+    loop = prange if parallel else range
+
+    def kernel(amp, omega, kx, ky, phase, t, pts):
+        n = pts.shape[0]
+        zeta = np.empty((n, pts.shape[1]))
+        vel = np.empty((n, pts.shape[1], 3))
+        for i in loop(n):
+            components_craft_into(amp[i], omega[i], kx[i], ky[i], phase[i], t[i], pts[i], zeta[i], vel[i])
+        return zeta, vel
+
+    kernel.__name__ = kernel.__qualname__ = name
+    kernel.__doc__ = doc
+    return njit(cache=True, parallel=True)(kernel) if parallel else njit(cache=True, nogil=True)(kernel)
+
+
+components_craft_batch = _craft_batch(
+    "components_craft_batch", False,
     """Batched :func:`components_craft` (serial): (n, N) components, t (n,), pts (n, P, 3).
 
     Returns:
         zeta (n, P) [m] and vel (n, P, 3) NED [m/s], as :func:`components_points`.
-    """
-    n = pts.shape[0]
-    zeta = np.empty((n, pts.shape[1]))
-    vel = np.empty((n, pts.shape[1], 3))
-    for i in range(n):
-        components_craft_into(amp[i], omega[i], kx[i], ky[i], phase[i], t[i], pts[i], zeta[i], vel[i])
-    return zeta, vel
-
-
-@njit(cache=True, parallel=True)
-def components_craft_batch_parallel(amp, omega, kx, ky, phase, t, pts):
-    """:func:`components_craft_batch` with the craft loop spread over threads (numba ``prange``)."""
-    n = pts.shape[0]
-    zeta = np.empty((n, pts.shape[1]))
-    vel = np.empty((n, pts.shape[1], 3))
-    for i in prange(n):
-        components_craft_into(amp[i], omega[i], kx[i], ky[i], phase[i], t[i], pts[i], zeta[i], vel[i])
-    return zeta, vel
+    """)
+components_craft_batch_parallel = _craft_batch(
+    "components_craft_batch_parallel", True,
+    """:func:`components_craft_batch` with the craft loop spread over threads (numba ``prange``).""")
 
 
 @njit(cache=True, nogil=True)

@@ -213,6 +213,16 @@ def _random_points(rng, n, p, spread):
     return pts
 
 
+def test_batch_kernels_are_two_distinctly_cached_functions():
+    """One body (spectral_kernels._craft_batch), two functions: own qualname (so own cache files) and flags."""
+    s, p = components_craft_batch, components_craft_batch_parallel
+    assert s.py_func is not p.py_func
+    assert (s.py_func.__qualname__, p.py_func.__qualname__) == ("components_craft_batch",
+                                                                 "components_craft_batch_parallel")
+    assert p.targetoptions.get("parallel") and not s.targetoptions.get("parallel")
+    assert s.py_func.__closure__[0].cell_contents is range
+
+
 @pytest.mark.parametrize("spread, t", [(30.0, 3.7), (2000.0, 600.0)])
 def test_fast_kernel_matches_contract_kernel(upper4, spread, t):
     rng = np.random.default_rng(4)
