@@ -54,6 +54,10 @@ from .layout import (
     IX,
     IY,
     IZ,
+    W_H,
+    W_KEEL,
+    W_STRUT_BETA,
+    W_STRUT_HWET,
 )
 from .model import (
     H_DX,
@@ -199,7 +203,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         aux: (NA,) discrete flags (ventilation state is read here, never written).
         zeta_bound: Upper bound of the surface elevation of this craft's sea [m].
         xdot: (NX,) output derivative.
-        work: (2 NS + 7,) output scratch: strip submergence, strip alpha_eff, strut beta_eff,
+        work: (n_work(NS),) output scratch (``W_*`` in the layout): strip submergence, strip alpha_eff, strut beta_eff,
             strut wetted depth, maximum keel immersion.
         diag: (ND,) output diagnostics (only written if ``full``).
         full: Also evaluate the diagnostics, sensors and every hull station.
@@ -330,7 +334,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         else:
             K += ry * fz
             N -= ry * fx
-        work[k] = h
+        work[W_H + k] = h
         work[ns + k] = ae
         if full:
             diag[D_STRIP_H + k] = h
@@ -378,8 +382,8 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
             Y += fy
             K -= zcp * fy
             N += rx * fy - ry * fx
-        work[2 * ns + s] = be
-        work[2 * ns + 3 + s] = hw
+        work[2 * ns + W_STRUT_BETA + s] = be
+        work[2 * ns + W_STRUT_HWET + s] = hw
         if full:
             diag[D_STRUT_HWET + s] = hw
             diag[D_STRUT_Y + s] = fy
@@ -427,7 +431,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
             K += -rz * fy
             M += rz * fx - rx * fz
             N += rx * fy
-    work[2 * ns + 6] = dmax
+    work[2 * ns + W_KEEL] = dmax
     if full:
         diag[D_TAU_HULL + 0] = X - X1
         diag[D_TAU_HULL + 1] = Y - Y1

@@ -59,8 +59,15 @@ SENSOR_NAMES = ("phi", "theta", "p", "q", "r", "az_cg", "az_steering", "az_fwd",
                 "bow_height", "speed")
 N_SENS = 11
 
-# scratch written by every derivative evaluation (read by the once-per-step flag update)
-W_H = 0  # strip submergence (NS); then alpha_eff (NS) at NS, strut beta_eff (3), strut h_wet (3), keel immersion
+# scratch ``work`` (n_work(NS),) written by every derivative evaluation (read by the once-per-step flag
+# update): strip k's submergence [m] at W_H + k and effective angle of attack [rad] at NS + k, then,
+# after the 2 NS strip entries, strut s's effective sideslip [rad] at 2 NS + W_STRUT_BETA + s and wetted
+# depth [m] at 2 NS + W_STRUT_HWET + s, and the largest keel immersion [m] at 2 NS + W_KEEL
+W_H = 0
+W_STRUT_BETA = 0
+W_STRUT_HWET = 3
+W_KEEL = 6
+N_FIXED_WORK = 7
 
 
 def n_state(ns: int) -> int:
@@ -80,4 +87,4 @@ def n_diag(ns: int) -> int:
 
 def n_work(ns: int) -> int:
     """Scratch length for NS strips."""
-    return 2 * ns + 7
+    return 2 * ns + N_FIXED_WORK

@@ -61,6 +61,11 @@ from ..craft.layout import (
     A_STRUT_VENT_COUNT,
     I_DELTA,
     N_FIXED_DIAG,
+    N_FIXED_WORK,
+    W_H,
+    W_KEEL,
+    W_STRUT_BETA,
+    W_STRUT_HWET,
     n_diag,
 )
 from ..craft.model import (
@@ -119,7 +124,7 @@ def update_flags(model, x, u, aux, work):
     b1 = False
     b2 = False
     for k in range(ns):
-        r = work[k] / strip[k, S_CHORD]
+        r = work[W_H + k] / strip[k, S_CHORD]
         ae = work[ns + k]
         f = int(strip[k, S_FOIL])
         if aux[A_STRIP_VENT + k] < 0.5:
@@ -130,7 +135,7 @@ def update_flags(model, x, u, aux, work):
         elif r > rwh and abs(ae) < rwa:
             aux[A_STRIP_VENT + k] = 0.0
             changed = True
-        if work[k] < 0.0:
+        if work[W_H + k] < 0.0:
             if f == 0:
                 b0 = True
             elif f == 1:
@@ -143,8 +148,8 @@ def update_flags(model, x, u, aux, work):
             aux[A_BROACH_COUNT + f] += 1.0
         aux[A_BROACH_NOW + f] = 1.0 if now else 0.0
     for s in range(strut.shape[0]):
-        be = abs(work[2 * ns + s])
-        hw = work[2 * ns + 3 + s]
+        be = abs(work[2 * ns + W_STRUT_BETA + s])
+        hw = work[2 * ns + W_STRUT_HWET + s]
         vb = strut[s, T_VBETA]
         if aux[A_STRUT_VENT + s] < 0.5:
             if be > vb and hw > 0.0:
@@ -154,7 +159,7 @@ def update_flags(model, x, u, aux, work):
         elif be < strut[s, T_REWET] * vb:
             aux[A_STRUT_VENT + s] = 0.0
             changed = True
-    contact = work[2 * ns + 6] > 0.0
+    contact = work[2 * ns + W_KEEL] > 0.0
     if contact and aux[A_HULL_NOW] < 0.5:
         aux[A_HULL_COUNT] += 1.0
     aux[A_HULL_NOW] = 1.0 if contact else 0.0
@@ -185,7 +190,7 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
     ns = model.strip.shape[0]
     ks = np.empty((5, nx))
     xs = np.empty(nx)
-    work = np.empty(2 * ns + 7)
+    work = np.empty(2 * ns + N_FIXED_WORK)
     diag = np.empty(N_FIXED_DIAG + 2 * ns)
     n_pts = ns + 3 + model.hull.shape[0]
     hold = np.zeros((n_pts, N_SB))
@@ -358,10 +363,9 @@ def _runs_serial(n: int, parallel: bool | None = None) -> bool:
 class _CorePool:
     """The core's one persistent thread pool for the chunks of a batch (thread start-up is ~0.1 ms per call).
 
-    Owner: this module (``_POOL``). Lifetime: the process; it grows to the largest worker count asked
-    for (the old pool is shut down), is forgotten in a forked child (its threads do not exist there)
-    and is shut down by :func:`~hydrofoil_env.caches.clear_caches` (the next parallel call starts a new one; not while
-    another thread is running the core).
+    Owner: this module (``_POOL``). Lifetime: the process; grown to the largest worker count asked
+    for, forgotten in a forked child (its threads do not exist there), shut down by
+    :func:`~hydrofoil_env.caches.clear_caches` (not while another thread runs the core).
     """
 
     def __init__(self) -> None:
@@ -370,10 +374,9 @@ class _CorePool:
         register(self)
 
     def get(self, workers: int) -> ThreadPoolExecutor:
-        """A pool of at least ``workers`` threads."""
+        """A pool of at least ``workers`` threads (a smaller one is shut down and replaced)."""
         if self._executor is None or self._workers < workers:
-            if self._executor is not None:
-                self._executor.shutdown(wait=False)
+            self.clear()
             self._executor = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="hydrofoil-core")
             self._workers = workers
         return self._executor
