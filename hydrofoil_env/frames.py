@@ -9,8 +9,9 @@ the NED position of a body point is p + R r.
 Each function is plain arithmetic on its arguments, so one body serves two callers: NumPy code
 calls it on floats or arrays (elementwise), and the numba kernels call its ``*_inline`` form
 (``njit(inline="always")`` of the same function, inlined at numba-IR level). The operation order is
-that of the kernels' former inline copies, so moving a copy here changes no bit. Numba caches do
-not see edits to inline helpers: clear the ``__pycache__`` ``*.nbi``/``*.nbc`` files after editing.
+that of the kernels' former inline copies, so moving them here changed no bit (the renderer's own
+copy rounded two elements differently, by at most one ulp; its frames came out identical). Numba
+caches do not see edits to inline helpers: delete the ``*.nbi``/``*.nbc`` files after editing.
 """
 
 from __future__ import annotations
