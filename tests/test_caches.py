@@ -36,6 +36,8 @@ def test_identity_memo_holds_its_keys_and_checks_identity():
     a, b = _Thing(), _Thing()
     m.store((a, b), "ab")
     assert m.lookup(a, b) == "ab" and m.lookup(b, a) is None and m.lookup(a, _Thing()) is None
+    m.store((b,), "b")  # one object: its own key
+    assert m.lookup(b) == "b" and m.lookup(a) is None and m.lookup(_Thing()) is None and m.lookup(a, b) == "ab"
     ref = weakref.ref(a)
     del a
     gc.collect()
