@@ -40,10 +40,12 @@ from __future__ import annotations
 
 import os
 from concurrent.futures import ThreadPoolExecutor
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
+from ..caches import IdentityMemo, register
 from ..craft.actuators import servo_saturated
 from ..craft.dynamics import _FAST_ROW_MIN, LineSet, derivative_inline, hold_context, line_scratch, point_lines
 from ..craft.layout import (
@@ -58,6 +60,12 @@ from ..craft.layout import (
     A_STRUT_VENT,
     A_STRUT_VENT_COUNT,
     I_DELTA,
+    N_FIXED_DIAG,
+    N_FIXED_WORK,
+    W_H,
+    W_KEEL,
+    W_STRUT_BETA,
+    W_STRUT_HWET,
     n_diag,
 )
 from ..craft.model import (
@@ -70,13 +78,15 @@ from ..craft.model import (
     T_VBETA,
     CraftModel,
 )
+from ..craft.sampling import CTX_KMAX, LN_NOW, N_CTX, N_SB, SB_FLAG
 from ..sea.core_view import MODE_COMPONENTS, SeaView
 from ..validation import check_range
 from .state import CoreState, layout, validate_command, validate_state
 
 _CPUS = os.cpu_count() or 1  # os.cpu_count() costs ~6 us per call
 
-__all__ = ["PHYSICS_DT", "SEA_SAMPLINGS", "advance", "advance_final", "evaluate", "sea_bound", "step"]
+__all__ = ["PHYSICS_DT", "SEA_SAMPLINGS", "Advanced", "Records", "advance", "advance_final", "evaluate", "sea_bound",
+           "step"]
 
 PHYSICS_DT = 0.025
 """The default physics (RK4) step [s] of ``simulate``, the environment and ``hydrofoil-eval``.
@@ -114,7 +124,7 @@ def update_flags(model, x, u, aux, work):
     b1 = False
     b2 = False
     for k in range(ns):
-        r = work[k] / strip[k, S_CHORD]
+        r = work[W_H + k] / strip[k, S_CHORD]
         ae = work[ns + k]
         f = int(strip[k, S_FOIL])
         if aux[A_STRIP_VENT + k] < 0.5:
@@ -125,7 +135,7 @@ def update_flags(model, x, u, aux, work):
         elif r > rwh and abs(ae) < rwa:
             aux[A_STRIP_VENT + k] = 0.0
             changed = True
-        if work[k] < 0.0:
+        if work[W_H + k] < 0.0:
             if f == 0:
                 b0 = True
             elif f == 1:
@@ -138,8 +148,8 @@ def update_flags(model, x, u, aux, work):
             aux[A_BROACH_COUNT + f] += 1.0
         aux[A_BROACH_NOW + f] = 1.0 if now else 0.0
     for s in range(strut.shape[0]):
-        be = abs(work[2 * ns + s])
-        hw = work[2 * ns + 3 + s]
+        be = abs(work[2 * ns + W_STRUT_BETA + s])
+        hw = work[2 * ns + W_STRUT_HWET + s]
         vb = strut[s, T_VBETA]
         if aux[A_STRUT_VENT + s] < 0.5:
             if be > vb and hw > 0.0:
@@ -149,7 +159,7 @@ def update_flags(model, x, u, aux, work):
         elif be < strut[s, T_REWET] * vb:
             aux[A_STRUT_VENT + s] = 0.0
             changed = True
-    contact = work[2 * ns + 6] > 0.0
+    contact = work[2 * ns + W_KEEL] > 0.0
     if contact and aux[A_HULL_NOW] < 0.5:
         aux[A_HULL_COUNT] += 1.0
     aux[A_HULL_NOW] = 1.0 if contact else 0.0
@@ -180,14 +190,14 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
     ns = model.strip.shape[0]
     ks = np.empty((5, nx))
     xs = np.empty(nx)
-    work = np.empty(2 * ns + 7)
-    diag = np.empty(43 + 2 * ns)
+    work = np.empty(2 * ns + N_FIXED_WORK)
+    diag = np.empty(N_FIXED_DIAG + 2 * ns)
     n_pts = ns + 3 + model.hull.shape[0]
-    hold = np.zeros((n_pts, 5))
+    hold = np.zeros((n_pts, N_SB))
     ln = line_scratch(sea, i, n_pts)
     use_lines = sea.mode == MODE_COMPONENTS and sea.amp.shape[1] >= _FAST_ROW_MIN and lines.rows[0, 0] > 0
-    ctx = np.zeros(21)
-    ctx[20] = ln[3][20]  # k_max of the rows' sampler
+    ctx = np.zeros(N_CTX)
+    ctx[CTX_KMAX] = ln[LN_NOW][CTX_KMAX]  # k_max of the rows' sampler
     h = 0.5 * dt
     # one call site for the (inlined) derivative, so numba compiles its body once: stages 0-3, stage 0
     # again if a flag changed, (held sea, recording) stage 4 = the diagnostics at the step start with the
@@ -200,7 +210,7 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
         if not last and held and (s == 0 or not hold_call):
             hold_context(x, t, dt * n_steps if hold_call else dt, ctx)
             for j in range(n_pts):
-                hold[j, 4] = 0.0
+                hold[j, SB_FLAG] = 0.0
         stage = 5 if last else 0
         checked = False
         while True:
@@ -308,38 +318,39 @@ def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, r
                         rec_x[a:b], rec_aux[a:b], rec_diag[a:b], record, held, final, t_fin[a:b], fin_xdot[a:b],
                         fin_diag[a:b], lines, hold_call)
 
-    pool = _pool(workers)
+    pool = _POOL.get(workers)
     futures = [pool.submit(chunk, int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True)]
     for f in futures:
         f.result()
 
 
-_FLAT_MODELS: dict[int, tuple] = {}  # id(model) -> (model, tuple(model), tuple(point_lines(model)))
-_FLAT_SEAS: dict[int, tuple] = {}  # id(view) -> (view, tuple(view)), the last few views only
+_FLAT_MODELS = IdentityMemo("sim.core._FLAT_MODELS", 16)
+"""model -> (tuple(model), tuple(point_lines(model))) for :func:`_advance_flat`.
+
+Owner: this module. Lifetime: until 16 other models have been flown since, or
+:func:`~hydrofoil_env.caches.clear_caches`; an entry keeps its model alive. The tuples hold the
+model's own arrays, so in-place changes to them are seen."""
+_FLAT_SEAS = IdentityMemo("sim.core._FLAT_SEAS", 4)
+"""sea view -> tuple(view) for :func:`_advance_flat` (a view is immutable).
+
+Owner: this module. Lifetime: the last 4 views flown (views can be large, n x N components, and
+an entry keeps its view alive), or until :func:`~hydrofoil_env.caches.clear_caches`."""
 
 
 def _flat_model(model: CraftModel) -> tuple[tuple, tuple]:
-    """(tuple(model), tuple(point_lines(model))) for :func:`_advance_flat`, cached per model object.
-
-    The cache holds the model itself, so its id cannot be reused while cached; the tuples hold the
-    model's own arrays, so in-place changes to them are seen.
-    """
-    hit = _FLAT_MODELS.get(id(model))
-    if hit is None or hit[0] is not model:
-        if len(_FLAT_MODELS) >= 16:
-            _FLAT_MODELS.clear()
-        hit = _FLAT_MODELS[id(model)] = (model, tuple(model), tuple(point_lines(model)))
-    return hit[1], hit[2]
+    """(tuple(model), tuple(point_lines(model))) for :func:`_advance_flat`, cached per model object."""
+    hit = _FLAT_MODELS.lookup(model)
+    if hit is None:
+        hit = _FLAT_MODELS.store((model,), (tuple(model), tuple(point_lines(model))))
+    return hit
 
 
 def _flat_sea(sea: SeaView) -> tuple:
-    """tuple(sea) for :func:`_advance_flat`, cached for the last few view objects (a view is immutable)."""
-    hit = _FLAT_SEAS.get(id(sea))
-    if hit is None or hit[0] is not sea:
-        if len(_FLAT_SEAS) >= 4:  # views can be large (n x N components): keep few alive
-            _FLAT_SEAS.clear()
-        hit = _FLAT_SEAS[id(sea)] = (sea, tuple(sea))
-    return hit[1]
+    """tuple(sea) for :func:`_advance_flat`, cached for the last few view objects."""
+    hit = _FLAT_SEAS.lookup(sea)
+    if hit is None:
+        hit = _FLAT_SEAS.store((sea,), tuple(sea))
+    return hit
 
 
 def _runs_serial(n: int, parallel: bool | None = None) -> bool:
@@ -349,23 +360,40 @@ def _runs_serial(n: int, parallel: bool | None = None) -> bool:
     return not parallel or min(_CPUS, n) < 2
 
 
-_POOL: list = []  # [(workers, ThreadPoolExecutor)]: one persistent pool (thread start-up is ~0.1 ms per call)
+class _CorePool:
+    """The core's one persistent thread pool for the chunks of a batch (thread start-up is ~0.1 ms per call).
+
+    Owner: this module (``_POOL``). Lifetime: the process; grown to the largest worker count asked
+    for, forgotten in a forked child (its threads do not exist there), shut down by
+    :func:`~hydrofoil_env.caches.clear_caches` (not while another thread runs the core).
+    """
+
+    def __init__(self) -> None:
+        self._executor: ThreadPoolExecutor | None = None
+        self._workers = 0
+        register(self)
+
+    def get(self, workers: int) -> ThreadPoolExecutor:
+        """A pool of at least ``workers`` threads (a smaller one is shut down and replaced)."""
+        if self._executor is None or self._workers < workers:
+            self.clear()
+            self._executor = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="hydrofoil-core")
+            self._workers = workers
+        return self._executor
+
+    def clear(self) -> None:
+        """Shut the pool down (running chunks finish)."""
+        if self._executor is not None:
+            self._executor.shutdown(wait=False)
+        self.forget()
+
+    def forget(self) -> None:
+        """Drop the pool without shutting it down (after a fork)."""
+        self._executor, self._workers = None, 0
 
 
-def _pool(workers: int) -> ThreadPoolExecutor:
-    if not _POOL or _POOL[0][0] < workers:
-        if _POOL:
-            _POOL.pop()[1].shutdown(wait=False)
-        _POOL.append((workers, ThreadPoolExecutor(max_workers=workers, thread_name_prefix="hydrofoil-core")))
-    return _POOL[0][1]
-
-
-def _forget_pool() -> None:
-    """After a fork the pool's threads do not exist in the child: start a new pool there."""
-    _POOL.clear()
-
-
-os.register_at_fork(after_in_child=_forget_pool)
+_POOL = _CorePool()
+os.register_at_fork(after_in_child=_POOL.forget)
 
 
 def _writeable(sea: SeaView) -> SeaView:
@@ -433,10 +461,26 @@ def _held(sea_sampling: str) -> tuple[bool, bool]:
     raise ValueError(f"sea_sampling must be one of {SEA_SAMPLINGS}, got {sea_sampling!r}")
 
 
+class Records(NamedTuple):
+    """Per-step records of :func:`advance` with ``record``: row s is the start of step s (time t + s dt)."""
+
+    x: np.ndarray  # (n, n_steps, NX) state
+    aux: np.ndarray  # (n, n_steps, NA) flags
+    diag: np.ndarray  # (n, n_steps, ND) diagnostics (sea sampled at that instant, as evaluate)
+
+
+class Advanced(NamedTuple):
+    """What :func:`advance` returns, whatever its flags: the fields not asked for are ``None``."""
+
+    state: CoreState  # the new state of the n craft
+    records: Records | None  # with ``record``
+    final_diag: np.ndarray | None  # with ``final_diag``: (n, ND) diagnostics of the end state
+
+
 def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaView, t: float | np.ndarray,
             dt: float, n_steps: int, *, record: bool = False, zeta_bound: np.ndarray | None = None,
             parallel: bool | None = None, validate: bool = True, sea_sampling: str = "stage",
-            final_diag: bool = False, t_final: float | np.ndarray | None = None):
+            final_diag: bool = False, t_final: float | np.ndarray | None = None) -> Advanced:
     """Advance n craft by ``n_steps`` fixed RK4 steps with the command held.
 
     Args:
@@ -447,8 +491,8 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
         t: Start time [s] (scalar or (n,)).
         dt: Physics step [s].
         n_steps: Number of steps (>= 0).
-        record: Also return the per-step records (x, aux, diag) at the start of each step (the
-            diagnostics always with the sea sampled at that instant, as :func:`evaluate`).
+        record: Also return the per-step :class:`Records` (x, aux, diag) at the start of each step
+            (the diagnostics always with the sea sampled at that instant, as :func:`evaluate`).
         zeta_bound: Optional precomputed :func:`sea_bound` (saves work when called repeatedly).
         parallel: Split the batch over the cores in threads (default: n >= 16).
         validate: Check state and command (cheap; turn off only in trusted inner loops).
@@ -459,9 +503,9 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
         t_final: Time of the end-state diagnostics [s] (scalar or (n,); default ``t + n_steps dt``).
 
     Returns:
-        The new :class:`CoreState`; ``(state, (rec_x, rec_aux, rec_diag))`` if ``record``; with
-        ``final_diag`` the end-state diagnostics are appended: ``(state, diag)`` or
-        ``(state, records, diag)``.
+        :class:`Advanced` ``(state, records, final_diag)``: the new :class:`CoreState`, the
+        :class:`Records` if ``record`` (else ``None``) and the end-state diagnostics if
+        ``final_diag`` (else ``None``).
     """
     held, hold_call = _held(sea_sampling)
     if validate:
@@ -487,6 +531,7 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
     rec_x = np.empty((n, m, lay.n_state))
     rec_aux = np.empty((n, m, lay.n_aux))
     rec_diag = np.empty((n, m, lay.n_diag))
+    fin_diag = None
     if final_diag:
         t_fin = tt + int(n_steps) * float(dt) if t_final is None else _times(t_final, n)
         fin_xdot = np.empty((n, lay.n_state))
@@ -496,11 +541,7 @@ def advance(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaVi
     else:
         _run(model, sea, x, u, aux, tt, float(dt), int(n_steps), zb, rec_x, rec_aux, rec_diag, bool(record),
              parallel, held, hold_call=hold_call)
-    new = CoreState(x, aux)
-    out = (new, (rec_x, rec_aux, rec_diag)) if record else (new,)
-    if final_diag:
-        out = (*out, fin_diag)
-    return out if len(out) > 1 else new
+    return Advanced(CoreState(x, aux), Records(rec_x, rec_aux, rec_diag) if record else None, fin_diag)
 
 
 def advance_final(model: CraftModel, x: np.ndarray, aux: np.ndarray, u: np.ndarray, sea: SeaView, t: np.ndarray,
@@ -528,8 +569,8 @@ def advance_final(model: CraftModel, x: np.ndarray, aux: np.ndarray, u: np.ndarr
 
 def step(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaView, t: float | np.ndarray,
          dt: float, *, sea_sampling: str = "stage") -> CoreState:
-    """One RK4 step of n craft (see :func:`advance`)."""
-    return advance(model, state, command, sea, t, dt, 1, sea_sampling=sea_sampling)
+    """One RK4 step of n craft (see :func:`advance`): the new state."""
+    return advance(model, state, command, sea, t, dt, 1, sea_sampling=sea_sampling).state
 
 
 def evaluate(model: CraftModel, state: CoreState, command: np.ndarray, sea: SeaView,
