@@ -18,6 +18,7 @@ The instances (owner: what; bound):
 ``craft.sampling._LINE_CACHE`` (strip, hull and strut arrays -> their :class:`LineSet`; 64),
 ``envs.step_kernel._ROW_PLANS`` (info keys -> the row getter of ``info_row``; 64),
 ``sea.spectral._EDGE_CACHE`` (spectrum, energy, binning, count -> read-only bin edges; 64),
+``sea.spectral._BINS_CACHE`` (spectrum, speed, heading, count, energy -> read-only encounter bins; 64),
 ``sea.shaped_noise.fit._FITS`` (spectrum and condition -> the shared read-only fit; 32).
 """
 

@@ -69,7 +69,6 @@ Kernels. The field is exported unchanged to the craft core (mode 0 ``SeaView``, 
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import KW_ONLY, InitVar, dataclass, field, fields
 
@@ -316,16 +315,21 @@ def encounter_bins(
     )
 
 
-@functools.lru_cache(maxsize=64)
-def _cached_bins(key: tuple, speed: float, heading: float, n_components: int, energy: float) -> EncounterBins:
-    """:func:`encounter_bins` memoised per (spectrum key, speed, heading, count, energy).
+_BINS_CACHE = Memo("sea.spectral._BINS_CACHE", 64)
+"""Owner: :class:`SpectralSea`. (spectrum key, speed, heading, count, energy) -> read-only
+:class:`EncounterBins`; 64 entries, for the process's life (building the bins takes about 6 ms,
+which would dominate an env reset)."""
 
-    Building the bins takes about 6 ms, which would dominate an env reset; the memo is a
-    pure-function cache (the bins are read-only).
-    """
-    kind, hs, tp, gamma, wind = key
-    spec = WaveSpectrum(kind=kind, hs=hs, tp=tp, gamma=gamma, wind_speed=float(wind))
-    return encounter_bins(spec, speed=speed, heading=heading, n_components=n_components, energy=energy)
+
+def _cached_bins(spectrum: WaveSpectrum, speed: float, heading: float, n_components: int,
+                 energy: float) -> EncounterBins:
+    """:func:`encounter_bins` memoised in ``_BINS_CACHE`` (a pure-function cache: the bins are read-only)."""
+    key = (spectrum.key, speed, heading, n_components, energy)
+    hit = _BINS_CACHE.lookup(key)
+    if hit is None:
+        hit = _BINS_CACHE.store(key, encounter_bins(spectrum, speed=speed, heading=heading,
+                                                    n_components=n_components, energy=energy))
+    return hit
 
 
 def _trapz(y: np.ndarray, x: np.ndarray) -> float:
@@ -408,7 +412,7 @@ class SpectralSea:
 
         bins = None
         if self.binning == "encounter" and self.spectrum.hs > 0.0:
-            bins = _cached_bins(self.spectrum.key, float(self.speed), float(self.heading), n_comp, float(self.energy))
+            bins = _cached_bins(self.spectrum, float(self.speed), float(self.heading), n_comp, float(self.energy))
             omega, amp = self._draw_in_bins(bins, rng.random((n, n_comp)))
             band = (float(bins.omega_lo[0]), float(bins.omega_hi[-1]))
         else:
