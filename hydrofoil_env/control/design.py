@@ -22,7 +22,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from ..craft.layout import C_THROTTLE, D_SENS, I_DELTA, IP, IR, IU, IW, N_SENS
-from ..craft.model import P_SENSOR_LAG, CraftModel, build_model
+from ..craft.model import P_LAG, P_SEARS, P_SENSOR_LAG, CraftModel, build_model
 from ..craft.params import CraftParams
 from ..sea.core_view import calm_view
 from ..sim.core import evaluate
@@ -48,7 +48,8 @@ from .acs import (
 from .allocation import FLAP_POWER_REF70, allocation_matrix, flap_power_from_linearisation
 
 __all__ = ["CONTROL_POWER_REF70", "SCALED_GAINS", "ClosedLoop", "ControlPower", "acs_for_craft", "closed_loop",
-           "control_power", "design_acs", "designed_gains", "is_ref70", "sensor_jacobians", "DESIGNED_GAINS"]
+           "control_power", "design_acs", "designed_gains", "is_ref70", "quasi_steady_lift", "sensor_jacobians",
+           "DESIGNED_GAINS"]
 
 _PLANT = [2, 3, 4, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15]  # z, phi, theta, u..r, 4 actuators
 _PLANT_NAMES = ("z", "phi", "theta", "u", "v", "w", "p", "q", "r", "d_port", "d_stbd", "d_single", "d_rudder")
@@ -279,6 +280,11 @@ def design_acs(model: CraftModel | object, *, tuning: str = "default", speed: fl
        stations (read from the craft by ``acs_params``), the complementary filter (omega_c,
        zeta_c: a sea/sensor choice) and the ride-height bias. ``theta_c`` is the trim pitch.
 
+    The design uses the craft's quasi-steady lift (:func:`quasi_steady_lift`): the unsteady-lift
+    options (``HydroParams.lift_lag_chords``, ``unsteady_lift``) are modelling choices with the
+    same trim and steady control power, while a linearisation through their states would read the
+    instantaneous flap power only (0 with the lag, 0.39 of it with the Sears filter).
+
     For REF-70 the result equals ``acs_params(ref70)`` but for the rounding of
     ``FLAP_POWER_REF70`` and :data:`CONTROL_POWER_REF70` (ratios within 1e-4 of 1).
 
@@ -298,6 +304,10 @@ def design_acs(model: CraftModel | object, *, tuning: str = "default", speed: fl
     """
     check_choice("tuning", tuning, TUNINGS)
     m = model if isinstance(model, CraftModel) else build_model(model)
+    mq = quasi_steady_lift(m)
+    if trim_result is not None and mq is not m:  # the trim point of the quasi-steady model (same trim)
+        trim_result = trim(mq, speed=trim_result.speed, depth=trim_result.depth)
+    m = mq
     tr = trim_result if trim_result is not None else trim(m, speed=speed)
     power = control_power(m, tr)
     base = acs_params(m, tuning=tuning)
@@ -317,13 +327,25 @@ def design_acs(model: CraftModel | object, *, tuning: str = "default", speed: fl
 
 _REF70_MODEL: list[CraftModel] = []  # REF-70's model arrays, built once for is_ref70
 _SENSOR_QUALITY = ("height_noise", "gyro_noise", "rate_noise", "accel_noise", "speed_noise", "lag")
+_LIFT_OPTIONS = (P_LAG, P_SEARS)  # the unsteady-lift model's scalars (modelling options, not the craft)
+
+
+def quasi_steady_lift(model: CraftModel) -> CraftModel:
+    """``model`` with the unsteady-lift options off (the same model object if they already are)."""
+    if not any(model.scal[j] != 0.0 for j in _LIFT_OPTIONS):
+        return model
+    sc = model.scal.copy()
+    sc[list(_LIFT_OPTIONS)] = 0.0
+    return model._replace(scal=sc)
 
 
 def is_ref70(craft: object) -> bool:
     """True for REF-70: None, a CraftParams equal to ``ref70()`` or a CraftModel with REF-70's arrays.
 
     Sensor noise and lag are not part of the comparison: they are the quality of the instruments,
-    not the craft the gains were tuned for (so ``sensor_noise=True`` flies REF-70's gains).
+    not the craft the gains were tuned for (so ``sensor_noise=True`` flies REF-70's gains); nor are
+    the unsteady-lift options (``HydroParams.lift_lag_chords``, ``unsteady_lift``): a modelling
+    choice for the same craft, with the same trim.
     """
     from ..craft.params import ref70
 
@@ -337,12 +359,14 @@ def is_ref70(craft: object) -> bool:
             if name == "sensor_noise":
                 continue
             if name == "scal":
-                a, b = np.delete(a, P_SENSOR_LAG), np.delete(b, P_SENSOR_LAG)
+                drop = [P_SENSOR_LAG, *_LIFT_OPTIONS]
+                a, b = np.delete(a, drop), np.delete(b, drop)
             if not np.array_equal(a, b):
                 return False
         return True
     if isinstance(craft, CraftParams):
-        craft = replace(craft, sensors=replace(craft.sensors, **dict.fromkeys(_SENSOR_QUALITY, 0.0)))
+        craft = replace(craft, sensors=replace(craft.sensors, **dict.fromkeys(_SENSOR_QUALITY, 0.0)),
+                        hydro=replace(craft.hydro, lift_lag_chords=0.0, unsteady_lift="quasi_steady"))
     return craft == ref70()
 
 

@@ -149,6 +149,8 @@ class _Reader:
             if has_file and has_si:
                 raise self.fail(where, f"give one of {k.key} and {k.si_key}, not both")
             if not (has_file or has_si):
+                if k.optional:
+                    continue
                 alt = f" (or {k.si_key} [{k.si_unit}])" if k.si_key else ""
                 unit = f" [{k.unit}]" if k.unit else ""
                 raise self.fail(where, f"missing key {k.key}{unit}{alt}: {k.doc}")
@@ -160,6 +162,8 @@ class _Reader:
         if k.kind == "str":
             if not isinstance(raw, str):
                 raise self.fail(where, f"{key} must be a string, got {_short(raw)}")
+            if k.choices and raw not in k.choices:
+                raise self.fail(where, f"{key} must be one of {', '.join(map(repr, k.choices))}, got {_short(raw)}")
             return raw
         if k.kind == "bool":
             if not isinstance(raw, bool):
@@ -257,6 +261,12 @@ def _from_document(doc: dict, source: str) -> CraftParams:
         if name == "hydro":
             rd.bounded("[hydro]", _key(_HYDRO, "rewet_depth"), kw["rewet_depth"], kw["vent_inception"], 5.0,
                        "at least vent_inception_chords")
+            model = kw.get("unsteady_lift", "quasi_steady")
+            if model == "sears" and kw["lift_lag_chords"] != 0.0:
+                raise rd.fail("[hydro]", f"unsteady_lift = 'sears' replaces the lag: lift_lag_chords must be 0 chords, "
+                                         f"got {_short(kw['lift_lag_chords'])}")
+            if model == "lag" and kw["lift_lag_chords"] == 0.0:
+                raise rd.fail("[hydro]", "unsteady_lift = 'lag' needs lift_lag_chords > 0 chords, got 0.0")
         parts[name] = _build(rd, f"[{name}]", cls, kw)
     keel = parts["hull"].keel_z
 
@@ -408,6 +418,8 @@ def _line(key: str, value: str, comment: str) -> str:
 def _comment(k: _Key) -> str:
     if k.rng:
         return f"{k.doc}; {k.rng}"
+    if k.choices:
+        return f"{k.doc}; one of {', '.join(k.choices)}"
     if k.kind in ("str", "bool", "vec3"):
         return k.doc + (" [m]" if k.kind == "vec3" else "")
     if k.kind == "int":

@@ -23,6 +23,7 @@ from .params import (
     ServoParams,
     StrutParams,
 )
+from .unsteady import UNSTEADY_LIFT_MODELS
 
 SERVO_KEYS = ("port_flap", "stbd_flap", "single_flap", "rudder")
 """Sub-tables of ``[servos]``, in actuator order 0-3 (split-foil port and starboard flaps, single-foil flap, rudder)."""
@@ -51,6 +52,8 @@ class _Key:
     si_key: str | None = None
     si_unit: str = ""
     rng: str = ""  # the range for the file's comment when other keys bound it
+    choices: tuple[str, ...] = ()  # the allowed values of a str key (empty = any string)
+    optional: bool = False  # a file may leave the key out (the dataclass default applies; files of older releases)
 
 
 def _num(key: str, attr: str, unit: str, doc: str, lo: float = -_INF, hi: float = _INF, *,
@@ -86,6 +89,11 @@ def _flag(key: str, attr: str, doc: str) -> _Key:
 
 def _text(key: str, attr: str, doc: str) -> _Key:
     return _Key(key, attr, "str", "", doc)
+
+
+def _choice(key: str, attr: str, doc: str, choices: tuple[str, ...], *, optional: bool = False) -> _Key:
+    """A string key restricted to ``choices``."""
+    return _Key(key, attr, "str", "", doc, choices=choices, optional=optional)
 
 
 def _vec3(key: str, attr: str, doc: str) -> _Key:
@@ -200,6 +208,9 @@ _HYDRO = (
     _num("emergence_depth_chords", "emergence_depth", "chords", "lift ramps to zero from this h/c to 0", 1e-3, 1.0),
     _num("lift_lag_chords", "lift_lag_chords", "chords", "unsteady-lift lag tau = lift_lag_chords * c / U (0 = off)",
          0.0, 20.0),
+    _choice("unsteady_lift", "unsteady_lift", "unsteady lift per strip (optional key; sears: 2-state Sears filter, "
+            "lift_lag_chords = 0; lag: lift_lag_chords > 0)", UNSTEADY_LIFT_MODELS,
+            optional=True),
 )
 
 _AIR = (

@@ -26,7 +26,7 @@ from numba import njit
 
 from ..frames import euler_rates_inline, euler_trig_inline, rzyx_terms_inline
 from .actuators import servo_rate
-from .foils import froude_ratio, strip_coefficients, strip_force
+from .foils import froude_ratio, strip_coefficients, strip_coefficients_at, strip_force
 from .hull import station_force
 from .layout import (
     A_STRIP_VENT,
@@ -87,6 +87,7 @@ from .model import (
     P_PROX,
     P_RHO,
     P_RHO_AIR,
+    P_SEARS,
     P_T_DESIGN,
     P_T_SLOPE,
     P_T_Z,
@@ -173,6 +174,7 @@ from .sampling import (  # noqa: F401 - re-exported
     sea_sample,
 )
 from .struts import strut_force
+from .unsteady import SEARS_A1, SEARS_A2, SEARS_B1, SEARS_B2
 
 __all__ = ["LineSet", "derivative", "derivative_inline", "hold_context", "held_point", "hull_row_velocities",
            "line_scratch", "point_lines", "sample_points", "sea_point", "sea_sample"]
@@ -234,6 +236,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
     prox = sc[P_PROX]
     emerge = sc[P_EMERGE]
     lag = sc[P_LAG]
+    sears = sc[P_SEARS] > 0.5
     dw = sc[P_DOWNWASH]
     px, py, pz = x[IX], x[IY], x[IZ]
     phi, th, psi = x[IPHI], x[ITHETA], x[IPSI]
@@ -304,12 +307,28 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         if chord != fr_chord:
             fr_chord = chord
             fr = froude_ratio(math.sqrt(u2 / (g * chord))) if use_froude else 1.0
-        clt, cd, ae = strip_coefficients(h, vx, vz, delta, vent, chord, strip[k, S_A], strip[k, S_INC],
-                                         strip[k, S_TAU], strip[k, S_CD0], strip[k, S_INDK], strip[k, S_BSPAN],
-                                         eps if strip[k, S_REAR] > 0.5 else 0.0, clmax, fr, wave_drag,
-                                         flap_drag, vent_lift, prox, emerge, g, strip[k, S_ICHORD],
-                                         strip[k, S_HB16], iprox, iemerge)
-        if lag > 0.0:
+        if sears:  # 2-state Sears filter of the effective angle, then the nonlinear strip model at it
+            aq = (math.atan2(vz, abs(vx)) + strip[k, S_INC] + strip[k, S_TAU] * delta
+                  - (eps if strip[k, S_REAR] > 0.5 else 0.0))
+            vmag = math.sqrt(vx * vx + vz * vz)
+            rs = 2.0 * (vmag if vmag > 1.0 else 1.0) * strip[k, S_ICHORD]  # ds/dt [1/s]
+            z1 = x[I_LIFT + k]
+            z2 = x[I_LIFT + ns + k]
+            xdot[I_LIFT + k] = rs * SEARS_B1 * (aq - z1)
+            xdot[I_LIFT + ns + k] = rs * SEARS_B2 * (aq - z2)
+            clt, cd, ae = strip_coefficients_at(aq + SEARS_A1 * (z1 - aq) + SEARS_A2 * (z2 - aq), h, vx, vz, delta,
+                                                vent, chord, strip[k, S_A], strip[k, S_CD0], strip[k, S_INDK],
+                                                strip[k, S_BSPAN], clmax, fr, wave_drag, flap_drag, vent_lift, prox,
+                                                emerge, g, strip[k, S_ICHORD], strip[k, S_HB16], iprox, iemerge)
+        else:
+            clt, cd, ae = strip_coefficients(h, vx, vz, delta, vent, chord, strip[k, S_A], strip[k, S_INC],
+                                             strip[k, S_TAU], strip[k, S_CD0], strip[k, S_INDK], strip[k, S_BSPAN],
+                                             eps if strip[k, S_REAR] > 0.5 else 0.0, clmax, fr, wave_drag,
+                                             flap_drag, vent_lift, prox, emerge, g, strip[k, S_ICHORD],
+                                             strip[k, S_HB16], iprox, iemerge)
+        if sears:
+            cl = clt
+        elif lag > 0.0:
             cl = x[I_LIFT + k]
             vmag = math.sqrt(vx * vx + vz * vz)
             tl = lag * chord / (vmag if vmag > 1.0 else 1.0)

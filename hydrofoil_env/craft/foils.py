@@ -97,13 +97,26 @@ def strip_coefficients(h, vx, vz, delta, ventilated, chord, a, inc, tau, cd0, in
     Returns:
         (C_L target, C_D, alpha_eff [rad]).
     """
+    alpha = math.atan2(vz, abs(vx))
+    ae = alpha + inc + tau * delta - eps
+    return strip_coefficients_at(ae, h, vx, vz, delta, ventilated, chord, a, cd0, indk, bspan, clmax, froude,
+                                 wave_drag, flap_drag, vent_lift, prox, emerge, g, ichord, hb16, iprox, iemerge)
+
+
+@njit(inline="always")
+def strip_coefficients_at(ae, h, vx, vz, delta, ventilated, chord, a, cd0, indk, bspan, clmax, froude, wave_drag,
+                          flap_drag, vent_lift, prox, emerge, g, ichord=0.0, hb16=0.0, iprox=0.0, iemerge=0.0):
+    """:func:`strip_coefficients` at a given effective angle of attack ``ae`` [rad] (from the zero-lift line).
+
+    The unsteady-lift option ``"sears"`` passes the filtered angle here (the circulation's angle), so
+    the nonlinear part (depth and Froude factors, ventilation blend, emergence ramp, cl_max cap) acts
+    on the instantaneous lift. Returns (C_L, C_D, ae).
+    """
     if ichord == 0.0:
         ichord = 1.0 / chord
         hb16 = 16.0 / bspan
         iprox = 1.0 / prox if prox > 0.0 else 0.0
         iemerge = 1.0 / emerge
-    alpha = math.atan2(vz, abs(vx))
-    ae = alpha + inc + tau * delta - eps
     if h <= 0.0:
         return 0.0, cd0, ae
     cll = a * ae

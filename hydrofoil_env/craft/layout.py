@@ -1,9 +1,11 @@
 """Index constants of the core's per-craft arrays (re-exported by :mod:`hydrofoil_env.sim.state`).
 
-State ``x`` (NX = 16 + NS): eta = [x, y, z, phi, theta, psi] (NED position [m], Euler angles
-[rad]), nu = [u, v, w, p, q, r] (body velocities [m/s, rad/s]), the four actuator positions
-[rad] (port flap, starboard flap, single-foil flap, rudder) and NS unsteady-lift states (strip
-C_L; inert when the lift lag is off).
+State ``x`` (NX = 16 + NS, or 16 + 2 NS with the Sears lift filter): eta = [x, y, z, phi, theta, psi]
+(NED position [m], Euler angles [rad]), nu = [u, v, w, p, q, r] (body velocities [m/s, rad/s]), the
+four actuator positions [rad] (port flap, starboard flap, single-foil flap, rudder) and the
+unsteady-lift states: NS strip C_L of the first-order lag (inert, xdot = 0, when the lag is off),
+or with ``HydroParams.unsteady_lift="sears"`` the slow lagged angle [rad] of strip k at
+I_LIFT + k and its fast lagged angle [rad] at I_LIFT + NS + k (:mod:`hydrofoil_env.craft.unsteady`).
 
 Command ``u`` (5): the four actuator commands [rad] and the throttle [0, 1].
 
@@ -70,9 +72,9 @@ W_KEEL = 6
 N_FIXED_WORK = 7
 
 
-def n_state(ns: int) -> int:
-    """State length for NS strips."""
-    return N_FIXED_STATE + ns
+def n_state(ns: int, lift_states: int = 1) -> int:
+    """State length for NS strips with ``lift_states`` unsteady-lift states per strip (2: the Sears filter)."""
+    return N_FIXED_STATE + lift_states * ns
 
 
 def n_aux(ns: int) -> int:

@@ -24,7 +24,8 @@ import math
 from dataclasses import dataclass, field
 
 from ..constants import DEG, KNOT, LONG_TON
-from ..validation import check_positive, check_range
+from ..validation import check_choice, check_positive, check_range
+from .unsteady import UNSTEADY_LIFT_MODELS
 
 __all__ = [
     "AirParams",
@@ -349,7 +350,13 @@ class HydroParams:
         proximity_depth: Wetted strips blend to the ventilated lift below this h/c [-].
         emergence_depth: Lift ramps to zero as h/c goes from this to 0 (strip leaving the water) [-].
         lift_lag_chords: Unsteady-lift lag tau = lift_lag_chords * c / U (0 = quasi-steady; 2 is
-            the first-order estimate of physics.md 2.1).
+            the first-order estimate of physics.md 2.1). A value > 0 selects the lag also with
+            ``unsteady_lift="quasi_steady"`` (the older spelling, kept).
+        unsteady_lift: Unsteady circulatory lift of each strip: ``"quasi_steady"`` (default; the
+            lag if ``lift_lag_chords`` > 0), ``"lag"`` (the first-order lag of C_L, needs
+            ``lift_lag_chords`` > 0) or ``"sears"`` (a 2-state rational fit of the Sears function
+            filtering each strip's effective angle of attack, :mod:`hydrofoil_env.craft.unsteady`;
+            needs ``lift_lag_chords`` = 0). ``"sears"`` adds NS states to the core state.
     """
 
     cl_max: float = 0.9
@@ -364,6 +371,7 @@ class HydroParams:
     proximity_depth: float = 0.5
     emergence_depth: float = 0.1
     lift_lag_chords: float = 0.0
+    unsteady_lift: str = "quasi_steady"
 
     def __post_init__(self) -> None:
         check_range("HydroParams.cl_max", self.cl_max, 0.1, 3.0)
@@ -376,6 +384,19 @@ class HydroParams:
         check_range("HydroParams.proximity_depth", self.proximity_depth, 0.0, 5.0)
         check_range("HydroParams.emergence_depth", self.emergence_depth, 1e-3, 1.0)
         check_range("HydroParams.lift_lag_chords", self.lift_lag_chords, 0.0, 20.0)
+        check_choice("HydroParams.unsteady_lift", self.unsteady_lift, UNSTEADY_LIFT_MODELS)
+        if self.unsteady_lift == "lag" and self.lift_lag_chords == 0.0:
+            raise ValueError("HydroParams.unsteady_lift='lag' needs HydroParams.lift_lag_chords > 0")
+        if self.unsteady_lift == "sears" and self.lift_lag_chords != 0.0:
+            raise ValueError(f"HydroParams.unsteady_lift='sears' replaces the lag: HydroParams.lift_lag_chords "
+                             f"must be 0, got {self.lift_lag_chords!r}")
+
+    @property
+    def lift_model(self) -> str:
+        """The unsteady-lift model in effect: ``"quasi_steady"``, ``"lag"`` or ``"sears"``."""
+        if self.unsteady_lift == "sears":
+            return "sears"
+        return "lag" if self.lift_lag_chords > 0.0 else "quasi_steady"
 
 
 @dataclass(frozen=True, slots=True, kw_only=True)

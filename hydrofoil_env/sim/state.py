@@ -2,7 +2,7 @@
 
 Per craft (row i of the ``(n, ...)`` arrays of a :class:`CoreState`):
 
-``x`` (NX = 16 + NS) continuous state integrated by RK4:
+``x`` (NX = 16 + NS, 16 + 2 NS with the Sears lift filter) continuous state integrated by RK4:
 
 ====== ======================= ===========================================
 index  name                    unit
@@ -12,7 +12,8 @@ index  name                    unit
 6-8    u, v, w (body)          m/s
 9-11   p, q, r (body)          rad/s
 12-15  actuator positions      rad (port flap, stbd flap, single flap, rudder)
-16-    strip lift states       C_L (inert unless HydroParams.lift_lag_chords > 0)
+16-    strip lift states       C_L (inert unless HydroParams.lift_lag_chords > 0), or with
+                               unsteady_lift="sears" 2 NS lagged angles [rad] (craft/layout.py)
 ====== ======================= ===========================================
 
 ``aux`` (NA = 25 + NS) discrete flags and event counters, updated once per step (see
@@ -64,7 +65,7 @@ from ..craft.layout import (
     n_diag,
     n_state,
 )
-from ..craft.model import CraftModel
+from ..craft.model import P_SEARS, CraftModel
 
 __all__ = [
     "A_BROACH_COUNT", "A_BROACH_NOW", "A_HULL_COUNT", "A_HULL_NOW", "A_SAT_COUNT", "A_SAT_NOW",
@@ -84,7 +85,7 @@ DELTA = slice(12, 16)
 
 
 class StateLayout(NamedTuple):
-    """Sizes of the per-craft arrays of one model."""
+    """Sizes of the per-craft arrays of one model (``lift``: the slice of the unsteady-lift states)."""
 
     n_strips: int
     n_state: int
@@ -96,7 +97,8 @@ class StateLayout(NamedTuple):
 def layout(model: CraftModel) -> StateLayout:
     """Array sizes and the lift-state slice of ``model``."""
     ns = model.strip.shape[0]
-    return StateLayout(ns, n_state(ns), n_aux(ns), n_diag(ns), slice(I_LIFT, I_LIFT + ns))
+    nl = 2 if model.scal[P_SEARS] > 0.5 else 1
+    return StateLayout(ns, n_state(ns, nl), n_aux(ns), n_diag(ns), slice(I_LIFT, I_LIFT + nl * ns))
 
 
 class CoreState(NamedTuple):

@@ -31,7 +31,7 @@ from ..craft.layout import (
     IW,
     IZ,
 )
-from ..craft.model import P_DESIGN_H, P_DESIGN_U, P_G, P_LAG, P_MASS, S_FRONT, S_X, S_Z, CraftModel
+from ..craft.model import P_DESIGN_H, P_DESIGN_U, P_G, P_LAG, P_MASS, P_SEARS, S_FRONT, S_REAR, S_X, S_Z, CraftModel
 from ..sea.core_view import calm_view
 from ..validation import check_choice, check_range
 from .core import evaluate
@@ -106,10 +106,33 @@ def _no_lag(model: CraftModel) -> CraftModel:
 
 
 def _with_lift(model: CraftModel, state: CoreState, command: np.ndarray, sea) -> CoreState:
-    """Set the lift states to their quasi-steady targets (no-op physics when the lag is off)."""
+    """Set the lift states to their quasi-steady targets (no-op physics when the lag is off).
+
+    Sears filter: both lagged angles of each strip are set to its quasi-steady effective angle
+    alpha_qs, read from the filter's own derivative dz/dt = r (alpha_qs - z), which is linear in
+    the strip's states z: evaluated at z = 0 and z = 1, alpha_qs = zdot(0) / (zdot(0) - zdot(1)).
+    A front strip's alpha_qs depends on no lift state; a rear strip's depends on the front strips'
+    states (downwash), so the rear ones are read in a second pass with the front states set. The
+    filtered angle is then alpha_qs exactly.
+    """
     ns = model.strip.shape[0]
-    _, diag = evaluate(_no_lag(model), state, np.clip(command, _LO, _HI), sea)
+    u = np.clip(command, _LO, _HI)
     x = state.x.copy()
+    if model.scal[P_SEARS] > 0.5:
+        rear = model.strip[:, S_REAR] > 0.5
+        aq = np.zeros(ns)
+        for sel in (~rear, rear):
+            xd = []
+            for z in (0.0, 1.0):
+                zz = x.copy()
+                zz[0, I_LIFT:I_LIFT + ns] = np.where(sel, z, aq)
+                zz[0, I_LIFT + ns:I_LIFT + 2 * ns] = np.where(sel, z, aq)
+                xd.append(evaluate(model, CoreState(zz, state.aux), u, sea)[0][0, I_LIFT:I_LIFT + ns])
+            aq[sel] = xd[0][sel] / (xd[0][sel] - xd[1][sel])
+        x[0, I_LIFT:I_LIFT + ns] = aq
+        x[0, I_LIFT + ns:I_LIFT + 2 * ns] = aq
+        return CoreState(x, state.aux.copy())
+    _, diag = evaluate(_no_lag(model), state, u, sea)
     x[0, I_LIFT:I_LIFT + ns] = diag[0, D_STRIP_H + ns:D_STRIP_H + 2 * ns]
     return CoreState(x, state.aux.copy())
 
