@@ -14,6 +14,7 @@ time of this process is reported too, because the machine may be shared.
 Usage::
 
     python benchmarks/bench_core.py [--json OUT.json] [--quick] [--dt 0.01] [--seconds 2] [--sea-sampling stage,step]
+        [--unsteady-lift quasi_steady|lag|sears]
 
 Targets on the 2-core reference machine: >= 150,000 steps/s for one craft, >= 600,000 batched.
 """
@@ -26,6 +27,7 @@ import os
 import platform
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +35,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from hydrofoil_env.craft import build_model, ref70  # noqa: E402
+from hydrofoil_env.craft.unsteady import UNSTEADY_LIFT_MODELS  # noqa: E402
 from hydrofoil_env.sea.core_view import calm_view  # noqa: E402
 from hydrofoil_env.sim import PHYSICS_DT, CoreState, advance, sea_bound, trim  # noqa: E402
 
@@ -99,8 +102,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--sizes", default="1,4096", help="comma-separated batch sizes")
     ap.add_argument("--sea-sampling", default="stage", help="comma-separated core sea_sampling modes "
                     "(stage, step; wave seas only: calm water has nothing to hold)")
+    ap.add_argument("--unsteady-lift", default="quasi_steady", choices=list(UNSTEADY_LIFT_MODELS),
+                    help="HydroParams.unsteady_lift of the craft (lag: lift_lag_chords = 2)")
     args = ap.parse_args(argv)
-    model = build_model(ref70())
+    p = ref70()
+    hydro = replace(p.hydro, unsteady_lift=args.unsteady_lift,
+                    lift_lag_chords=2.0 if args.unsteady_lift == "lag" else p.hydro.lift_lag_chords)
+    model = build_model(replace(p, hydro=hydro))
     tr = trim(model)
     rows = []
     print(f"{'sea':<14}{'sampling':>9}{'n':>6}{'steps/s (wall)':>18}{'steps/s (cpu)':>16}{'steps':>9}{'wall s':>9}")
@@ -116,6 +124,7 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{kind:<14}{sampling:>9}{n:>6}{row['physics_steps_per_s']:>18,.0f}{cpu:>16,.0f}"
                       f"{row.get('steps', 0):>9}{row.get('wall_s', float('nan')):>9.2f}", flush=True)
     meta = {"python": sys.version.split()[0], "machine": platform.machine(), "cpus": os.cpu_count(),
+            "unsteady_lift": args.unsteady_lift,
             "load_avg_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else None}
     print(f"cpus {meta['cpus']}, load average {meta['load_avg_1min']}")
     if args.json is not None:

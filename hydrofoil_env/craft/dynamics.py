@@ -15,6 +15,12 @@ water ``v + w x r - R^T v_orbital``. Hull stations are only sampled when they co
 water (``z_keel_NED + zeta_bound > 0``). With ``held`` (the core's ``sea_sampling="step"``) the sea
 of each point is taken from a once-per-step sample (:func:`sample_points`) instead; the point
 positions, depths and velocities are still this state's.
+
+Unsteady lift (``HydroParams.unsteady_lift``): quasi-steady by default; the first-order lag of
+each strip's C_L (``lift_lag_chords``, state I_LIFT + k); or the 2-state Sears filter of each
+strip's effective angle (states I_LIFT + k and I_LIFT + NS + k, :mod:`hydrofoil_env.craft.unsteady`),
+with the strip coefficients evaluated at the filtered angle. The rear strips' downwash is taken
+from the front strips' current (lagged or filtered) lift.
 """
 
 from __future__ import annotations
