@@ -22,7 +22,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from ..craft.layout import C_THROTTLE, D_SENS, I_DELTA, IP, IR, IU, IW, N_SENS
-from ..craft.model import P_LAG, P_SEARS, P_SENSOR_LAG, CraftModel, build_model
+from ..craft.model import P_DW_DELAY, P_LAG, P_SEARS, P_SENSOR_LAG, CraftModel, build_model
 from ..craft.params import CraftParams
 from ..sea.core_view import calm_view
 from ..sim.core import evaluate
@@ -281,7 +281,7 @@ def design_acs(model: CraftModel | object, *, tuning: str = "default", speed: fl
        zeta_c: a sea/sensor choice) and the ride-height bias. ``theta_c`` is the trim pitch.
 
     The design uses the craft's quasi-steady lift (:func:`quasi_steady_lift`): the unsteady-lift
-    options (``HydroParams.lift_lag_chords``, ``unsteady_lift``) are modelling choices with the
+    options (``HydroParams.lift_lag_chords``, ``unsteady_lift``, ``downwash_delay``) are modelling choices with the
     same trim and steady control power, while a linearisation through their states would read the
     instantaneous flap power only (0 with the lag, 0.39 of it with the Sears filter).
 
@@ -327,11 +327,11 @@ def design_acs(model: CraftModel | object, *, tuning: str = "default", speed: fl
 
 _REF70_MODEL: list[CraftModel] = []  # REF-70's model arrays, built once for is_ref70
 _SENSOR_QUALITY = ("height_noise", "gyro_noise", "rate_noise", "accel_noise", "speed_noise", "lag")
-_LIFT_OPTIONS = (P_LAG, P_SEARS)  # the unsteady-lift model's scalars (modelling options, not the craft)
+_LIFT_OPTIONS = (P_LAG, P_SEARS, P_DW_DELAY)  # the unsteady-lift model's switches (modelling options, not the craft)
 
 
 def quasi_steady_lift(model: CraftModel) -> CraftModel:
-    """``model`` with the unsteady-lift options off (the same model object if they already are)."""
+    """``model`` with the unsteady-lift options and the downwash delay off (the same object if they already are)."""
     if not any(model.scal[j] != 0.0 for j in _LIFT_OPTIONS):
         return model
     sc = model.scal.copy()
@@ -366,7 +366,8 @@ def is_ref70(craft: object) -> bool:
         return True
     if isinstance(craft, CraftParams):
         craft = replace(craft, sensors=replace(craft.sensors, **dict.fromkeys(_SENSOR_QUALITY, 0.0)),
-                        hydro=replace(craft.hydro, lift_lag_chords=0.0, unsteady_lift="quasi_steady"))
+                        hydro=replace(craft.hydro, lift_lag_chords=0.0, unsteady_lift="quasi_steady",
+                                      downwash_delay=False))
     return craft == ref70()
 
 

@@ -211,6 +211,8 @@ _HYDRO = (
     _choice("unsteady_lift", "unsteady_lift", "unsteady lift per strip (optional key; sears: 2-state Sears filter, "
             "lift_lag_chords = 0; lag: lift_lag_chords > 0)", UNSTEADY_LIFT_MODELS,
             optional=True),
+    _Key("downwash_delay", "downwash_delay", "bool", "", "transport delay l/U of the downwash at the rear foil "
+         "(4th-order Pade; optional key)", optional=True),
 )
 
 _AIR = (

@@ -20,7 +20,9 @@ Unsteady lift (``HydroParams.unsteady_lift``): quasi-steady by default; the firs
 each strip's C_L (``lift_lag_chords``, state I_LIFT + k); or the 2-state Sears filter of each
 strip's effective angle (states I_LIFT + k and I_LIFT + NS + k, :mod:`hydrofoil_env.craft.unsteady`),
 with the strip coefficients evaluated at the filtered angle. The rear strips' downwash is taken
-from the front strips' current (lagged or filtered) lift.
+from the front strips' current (lagged or filtered) lift, or with ``HydroParams.downwash_delay``
+from that lift l/U earlier through a (4, 4) Pade delay line (4 states after the lift states,
+:data:`~hydrofoil_env.craft.unsteady.DELAY_A`).
 """
 
 from __future__ import annotations
@@ -78,6 +80,8 @@ from .model import (
     P_AIR_Z,
     P_CLMAX,
     P_DOWNWASH,
+    P_DW_DELAY,
+    P_DW_LENGTH,
     P_EMERGE,
     P_FLAPDRAG,
     P_FROUDE,
@@ -180,7 +184,7 @@ from .sampling import (  # noqa: F401 - re-exported
     sea_sample,
 )
 from .struts import strut_force
-from .unsteady import SEARS_A1, SEARS_A2, SEARS_B1, SEARS_B2
+from .unsteady import DELAY_A, SEARS_A1, SEARS_A2, SEARS_B1, SEARS_B2
 
 __all__ = ["LineSet", "derivative", "derivative_inline", "hold_context", "held_point", "hull_row_velocities",
            "line_scratch", "point_lines", "sample_points", "sea_point", "sea_sample"]
@@ -195,6 +199,22 @@ def _accel_reading(r, dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g):
     # a_z = vdot_z + (wdot x r)_z + (w x v_p)_z
     az = dvz + dp * ry - dq * rx + p * vpy - q * vpx
     return gbz - az - g
+
+
+@njit(inline="always")
+def _delayed_downwash(x, xdot, i0, eps, uu, length):
+    """The downwash the rear strips see, eps from tau = length / U earlier (Pade (4, 4), ``DELAY_A``).
+
+    Writes the derivatives of the 4 delay states x[i0:i0 + 4] into ``xdot``.
+    """
+    tau = length / (uu if uu > 1.0 else 1.0)
+    it = 1.0 / tau
+    x1, x2, x3, x4 = x[i0], x[i0 + 1], x[i0 + 2], x[i0 + 3]
+    xdot[i0] = x2 * it
+    xdot[i0 + 1] = x3 * it
+    xdot[i0 + 2] = x4 * it
+    xdot[i0 + 3] = (eps - DELAY_A[0] * x1 - DELAY_A[1] * x2 - DELAY_A[2] * x3 - DELAY_A[3] * x4) * it
+    return eps - 2.0 * (DELAY_A[1] * x2 + DELAY_A[3] * x4)
 
 
 def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full, held, hold, ctx, lines, ln,
@@ -243,6 +263,8 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
     emerge = sc[P_EMERGE]
     lag = sc[P_LAG]
     sears = sc[P_SEARS] > 0.5
+    delay = sc[P_DW_DELAY] > 0.5
+    idl = I_LIFT + (2 * ns if sears else ns)  # first downwash-delay state
     dw = sc[P_DOWNWASH]
     px, py, pz = x[IX], x[IY], x[IZ]
     phi, th, psi = x[IPHI], x[ITHETA], x[IPSI]
@@ -298,6 +320,8 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         if strip[k, S_REAR] > 0.5 and not eps_done:
             eps = dw * fsum / fw if fw > 0.0 else 0.0
             eps_done = True
+            if delay:
+                eps = _delayed_downwash(x, xdot, idl, eps, uu, sc[P_DW_LENGTH])
         rx = strip[k, S_X]
         ry = strip[k, S_Y]
         rz = strip[k, S_Z]
@@ -364,6 +388,9 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         if full:
             diag[D_STRIP_H + k] = h
             diag[D_STRIP_H + ns + k] = cl
+    if delay and not eps_done:  # no rear strip: the delay line is inert
+        for j in range(4):
+            xdot[idl + j] = 0.0
     if full:
         diag[D_TAU_FOIL + 0] = X
         diag[D_TAU_FOIL + 1] = Y

@@ -5,7 +5,8 @@ State ``x`` (NX = 16 + NS, or 16 + 2 NS with the Sears lift filter): eta = [x, y
 four actuator positions [rad] (port flap, starboard flap, single-foil flap, rudder) and the
 unsteady-lift states: NS strip C_L of the first-order lag (inert, xdot = 0, when the lag is off),
 or with ``HydroParams.unsteady_lift="sears"`` the slow lagged angle [rad] of strip k at
-I_LIFT + k and its fast lagged angle [rad] at I_LIFT + NS + k (:mod:`hydrofoil_env.craft.unsteady`).
+I_LIFT + k and its fast lagged angle [rad] at I_LIFT + NS + k (:mod:`hydrofoil_env.craft.unsteady`);
+then, with ``HydroParams.downwash_delay``, the 4 states of the downwash delay (``DELAY_A``) [rad].
 
 Command ``u`` (5): the four actuator commands [rad] and the throttle [0, 1].
 
@@ -72,9 +73,13 @@ W_KEEL = 6
 N_FIXED_WORK = 7
 
 
-def n_state(ns: int, lift_states: int = 1) -> int:
-    """State length for NS strips with ``lift_states`` unsteady-lift states per strip (2: the Sears filter)."""
-    return N_FIXED_STATE + lift_states * ns
+def n_state(ns: int, lift_states: int = 1, delay_states: int = 0) -> int:
+    """State length for NS strips.
+
+    ``lift_states`` unsteady-lift states per strip (2: the Sears filter), then ``delay_states``
+    downwash-delay states (4 with ``HydroParams.downwash_delay``).
+    """
+    return N_FIXED_STATE + lift_states * ns + delay_states
 
 
 def n_aux(ns: int) -> int:

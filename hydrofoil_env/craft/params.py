@@ -333,8 +333,8 @@ class HydroParams:
 
     Attributes:
         cl_max: Lift-coefficient cap |C_L| <= cl_max [-] (0.8-1.0).
-        downwash: d(epsilon)/d(alpha) of the front foil at the rear foil [-] (0.3-0.5; quasi-steady,
-            no transport delay). Acts on the single foil only in the conventional layout, on the
+        downwash: d(epsilon)/d(alpha) of the front foil at the rear foil [-] (0.3-0.5; quasi-steady
+            unless ``downwash_delay``). Acts on the single foil only in the conventional layout, on the
             split foil in the canard layout.
         froude_factor: Apply the finite-Froude (Hough & Moran) depth factor on top of the
             high-Froude image factor.
@@ -357,6 +357,9 @@ class HydroParams:
             ``lift_lag_chords`` > 0) or ``"sears"`` (a 2-state rational fit of the Sears function
             filtering each strip's effective angle of attack, :mod:`hydrofoil_env.craft.unsteady`;
             needs ``lift_lag_chords`` = 0). ``"sears"`` adds NS states to the core state.
+        downwash_delay: Delay the front foils' downwash at the rear strips by the transport time
+            l / U (4th-order Pade, 4 states per craft, :data:`hydrofoil_env.craft.unsteady.DELAY_A`);
+            False = quasi-steady downwash (default).
     """
 
     cl_max: float = 0.9
@@ -372,6 +375,7 @@ class HydroParams:
     emergence_depth: float = 0.1
     lift_lag_chords: float = 0.0
     unsteady_lift: str = "quasi_steady"
+    downwash_delay: bool = False
 
     def __post_init__(self) -> None:
         check_range("HydroParams.cl_max", self.cl_max, 0.1, 3.0)
@@ -385,6 +389,8 @@ class HydroParams:
         check_range("HydroParams.emergence_depth", self.emergence_depth, 1e-3, 1.0)
         check_range("HydroParams.lift_lag_chords", self.lift_lag_chords, 0.0, 20.0)
         check_choice("HydroParams.unsteady_lift", self.unsteady_lift, UNSTEADY_LIFT_MODELS)
+        if not isinstance(self.downwash_delay, bool):
+            raise ValueError(f"HydroParams.downwash_delay must be True or False, got {self.downwash_delay!r}")
         if self.unsteady_lift == "lag" and self.lift_lag_chords == 0.0:
             raise ValueError("HydroParams.unsteady_lift='lag' needs HydroParams.lift_lag_chords > 0")
         if self.unsteady_lift == "sears" and self.lift_lag_chords != 0.0:

@@ -34,7 +34,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["SEARS_A1", "SEARS_A2", "SEARS_B1", "SEARS_B2", "UNSTEADY_LIFT_MODELS", "sears_fit_response"]
+__all__ = ["DELAY_A", "N_DELAY", "SEARS_A1", "SEARS_A2", "SEARS_B1", "SEARS_B2", "UNSTEADY_LIFT_MODELS",
+           "delay_response", "sears_fit_response"]
 
 SEARS_A1 = 0.1527
 """Weight of the slow lag state [-]."""
@@ -53,3 +54,26 @@ def sears_fit_response(k: np.ndarray | float) -> np.ndarray:
     """The filter's alpha_f / alpha_qs at reduced frequency k = omega c / (2 U) (time factor exp(i omega t))."""
     p = 1j * np.asarray(k, dtype=float)
     return 1.0 - SEARS_A1 * p / (p + SEARS_B1) - SEARS_A2 * p / (p + SEARS_B2)
+
+
+N_DELAY = 4
+"""States of the downwash transport delay (``HydroParams.downwash_delay``), per craft."""
+DELAY_A = (1680.0, 840.0, 180.0, 20.0)
+"""Monic denominator a0..a3 of the (4, 4) Pade approximant of exp(-p) (p = s tau): D(p) = p^4 + 20 p^3 +
+180 p^2 + 840 p + 1680, numerator D(-p).
+
+Downwash transport delay: the rear strips see the front foils' downwash angle eps from tau = l / U
+earlier (l = x-distance of the front and rear strip rows, U = surge speed, floored at 1 m/s), as
+eps_d = D(-p) / D(p) eps, realised in controllable canonical form in sigma = t / tau:
+``xi_1' = xi_2, xi_2' = xi_3, xi_3' = xi_4, xi_4' = eps - a0 xi_1 - a1 xi_2 - a2 xi_3 - a3 xi_4`` and
+``eps_d = eps - 2 (a1 xi_2 + a3 xi_4)`` (D(-p) - D(p) = -2 (a1 p + a3 p^3)); at rest xi = (eps / a0, 0, 0, 0)
+and eps_d = eps. All-pass (0 dB); phase within 0.8 deg of -omega tau up to omega tau = 4.4 (1 Hz at
+40 kn on REF-70, tau = 0.70 s) and 5 deg up to omega tau = 5.6 (1.26 Hz)."""
+
+
+def delay_response(wt: np.ndarray | float) -> np.ndarray:
+    """eps_d / eps of the Pade delay at omega tau = ``wt`` (time factor exp(i omega t))."""
+    p = 1j * np.asarray(wt, dtype=float)
+    a0, a1, a2, a3 = DELAY_A
+    d = p**4 + a3 * p**3 + a2 * p**2 + a1 * p + a0
+    return (p**4 - a3 * p**3 + a2 * p**2 - a1 * p + a0) / d

@@ -13,7 +13,8 @@ index  name                    unit
 9-11   p, q, r (body)          rad/s
 12-15  actuator positions      rad (port flap, stbd flap, single flap, rudder)
 16-    strip lift states       C_L (inert unless HydroParams.lift_lag_chords > 0), or with
-                               unsteady_lift="sears" 2 NS lagged angles [rad] (craft/layout.py)
+                               unsteady_lift="sears" 2 NS lagged angles [rad] (craft/layout.py);
+                               then 4 downwash-delay states with HydroParams.downwash_delay
 ====== ======================= ===========================================
 
 ``aux`` (NA = 25 + NS) discrete flags and event counters, updated once per step (see
@@ -65,7 +66,8 @@ from ..craft.layout import (
     n_diag,
     n_state,
 )
-from ..craft.model import P_SEARS, CraftModel
+from ..craft.model import P_DW_DELAY, P_SEARS, CraftModel
+from ..craft.unsteady import N_DELAY
 
 __all__ = [
     "A_BROACH_COUNT", "A_BROACH_NOW", "A_HULL_COUNT", "A_HULL_NOW", "A_SAT_COUNT", "A_SAT_NOW",
@@ -85,20 +87,23 @@ DELTA = slice(12, 16)
 
 
 class StateLayout(NamedTuple):
-    """Sizes of the per-craft arrays of one model (``lift``: the slice of the unsteady-lift states)."""
+    """Sizes of the per-craft arrays of one model (``lift``, ``delay``: the unsteady-lift and downwash-delay states)."""
 
     n_strips: int
     n_state: int
     n_aux: int
     n_diag: int
     lift: slice
+    delay: slice
 
 
 def layout(model: CraftModel) -> StateLayout:
     """Array sizes and the lift-state slice of ``model``."""
     ns = model.strip.shape[0]
     nl = 2 if model.scal[P_SEARS] > 0.5 else 1
-    return StateLayout(ns, n_state(ns, nl), n_aux(ns), n_diag(ns), slice(I_LIFT, I_LIFT + nl * ns))
+    nd = N_DELAY if model.scal[P_DW_DELAY] > 0.5 else 0
+    return StateLayout(ns, n_state(ns, nl, nd), n_aux(ns), n_diag(ns), slice(I_LIFT, I_LIFT + nl * ns),
+                       slice(I_LIFT + nl * ns, I_LIFT + nl * ns + nd))
 
 
 class CoreState(NamedTuple):

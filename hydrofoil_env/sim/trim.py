@@ -31,7 +31,20 @@ from ..craft.layout import (
     IW,
     IZ,
 )
-from ..craft.model import P_DESIGN_H, P_DESIGN_U, P_G, P_LAG, P_MASS, P_SEARS, S_FRONT, S_REAR, S_X, S_Z, CraftModel
+from ..craft.model import (
+    P_DESIGN_H,
+    P_DESIGN_U,
+    P_G,
+    P_LAG,
+    P_MASS,
+    P_SEARS,
+    S_FRONT,
+    S_REAR,
+    S_X,
+    S_Z,
+    CraftModel,
+)
+from ..craft.unsteady import DELAY_A
 from ..sea.core_view import calm_view
 from ..validation import check_choice, check_range
 from .core import evaluate
@@ -105,6 +118,28 @@ def _no_lag(model: CraftModel) -> CraftModel:
     return model._replace(scal=sc)
 
 
+def _set_delay(model: CraftModel, x: np.ndarray, aux: np.ndarray, u: np.ndarray, sea) -> None:
+    """Set the downwash-delay states (if any) of ``x`` to rest at the current front-foil downwash eps.
+
+    At rest xi = (eps / a0, 0, 0, 0); eps is read from the last state's derivative
+    d xi_4 / dt = (eps - a0 xi_1 - ...) / tau, evaluated at xi = 0 and at xi = (1 / a0, 0, 0, 0):
+    eps = d0 / (d0 - d1). eps depends on the front strips' lift only, so the lift states of the
+    front strips must be set first.
+    """
+    dl = layout(model).delay
+    if dl.stop == dl.start:
+        return
+    d = []
+    for e in (0.0, 1.0):
+        z = x.copy()
+        z[0, dl] = 0.0
+        z[0, dl.start] = e / DELAY_A[0]
+        d.append(evaluate(model, CoreState(z, aux), u, sea)[0][0, dl.start + 3])
+    eps = d[0] / (d[0] - d[1])
+    x[0, dl] = 0.0
+    x[0, dl.start] = eps / DELAY_A[0]
+
+
 def _with_lift(model: CraftModel, state: CoreState, command: np.ndarray, sea) -> CoreState:
     """Set the lift states to their quasi-steady targets (no-op physics when the lag is off).
 
@@ -118,10 +153,15 @@ def _with_lift(model: CraftModel, state: CoreState, command: np.ndarray, sea) ->
     ns = model.strip.shape[0]
     u = np.clip(command, _LO, _HI)
     x = state.x.copy()
+    x[0, layout(model).delay] = 0.0  # (a delay line with xi_2 = xi_4 = 0 passes the current downwash)
     if model.scal[P_SEARS] > 0.5:
         rear = model.strip[:, S_REAR] > 0.5
         aq = np.zeros(ns)
         for sel in (~rear, rear):
+            if sel is rear:  # front states set: the downwash delay at rest before the rear strips are read
+                x[0, I_LIFT:I_LIFT + ns] = aq
+                x[0, I_LIFT + ns:I_LIFT + 2 * ns] = aq
+                _set_delay(model, x, state.aux, u, sea)
             xd = []
             for z in (0.0, 1.0):
                 zz = x.copy()
@@ -132,8 +172,9 @@ def _with_lift(model: CraftModel, state: CoreState, command: np.ndarray, sea) ->
         x[0, I_LIFT:I_LIFT + ns] = aq
         x[0, I_LIFT + ns:I_LIFT + 2 * ns] = aq
         return CoreState(x, state.aux.copy())
-    _, diag = evaluate(_no_lag(model), state, u, sea)
+    _, diag = evaluate(_no_lag(model), CoreState(x, state.aux), u, sea)
     x[0, I_LIFT:I_LIFT + ns] = diag[0, D_STRIP_H + ns:D_STRIP_H + 2 * ns]
+    _set_delay(model, x, state.aux, u, sea)
     return CoreState(x, state.aux.copy())
 
 

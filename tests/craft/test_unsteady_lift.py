@@ -1,4 +1,5 @@
-"""Unsteady lift option ``"sears"``: the flying kernel's gust response against the exact Sears function.
+"""Unsteady lift option ``"sears"``: the flying kernel's gust response against the exact Sears function;
+the downwash transport delay (``downwash_delay``) against exp(-i omega l / U).
 
 Phase reference: the model samples the sea at each strip's quarter-chord point, so its input is the
 gust there, which leads Sears' mid-chord gust by k/2; the target is S(k) exp(-i k / 2), time factor
@@ -18,9 +19,9 @@ from scipy.special import hankel2, j0, j1
 
 from hydrofoil_env.craft import build_model, ref70
 from hydrofoil_env.craft.layout import D_STRIP_H, I_DELTA, I_LIFT, IQ, IW
-from hydrofoil_env.craft.model import S_CHORD, S_FRONT
+from hydrofoil_env.craft.model import P_DW_LENGTH, S_CHORD, S_FRONT, S_REAR
 from hydrofoil_env.craft.params import HydroParams
-from hydrofoil_env.craft.unsteady import sears_fit_response
+from hydrofoil_env.craft.unsteady import delay_response, sears_fit_response
 from hydrofoil_env.sea.core_view import calm_view
 from hydrofoil_env.sim import CoreState, evaluate, trim
 from hydrofoil_env.sim.state import layout
@@ -182,8 +183,11 @@ def test_craft_file_key():
     line = next(s for s in base.splitlines() if s.startswith("unsteady_lift = "))
     assert cf.parse_craft(base.replace(line, 'unsteady_lift = "sears"')).hydro.lift_model == "sears"
     assert cf.parse_craft(base.replace(line + "\n", "")).hydro.unsteady_lift == "quasi_steady"  # older files
-    sears = dataclasses.replace(ref70(), hydro=HydroParams(unsteady_lift="sears"))
+    sears = dataclasses.replace(ref70(), hydro=HydroParams(unsteady_lift="sears", downwash_delay=True))
     assert cf.parse_craft(cf.dump_craft(sears)) == sears
+    assert cf.parse_craft(base.replace("downwash_delay = false", "downwash_delay = true")).hydro.downwash_delay
+    with pytest.raises(cf.CraftFileError, match=r"\[hydro\] downwash_delay must be true or false, got 1"):
+        cf.parse_craft(base.replace("downwash_delay = false", "downwash_delay = 1"))
     cases = [('unsteady_lift = "wagner"', "[hydro] unsteady_lift must be one of 'quasi_steady', 'lag', 'sears', "
                                           "got 'wagner'"),
              ('unsteady_lift = "lag"', "[hydro] unsteady_lift = 'lag' needs lift_lag_chords > 0 chords"),
@@ -196,3 +200,62 @@ def test_craft_file_key():
         with pytest.raises(cf.CraftFileError) as info:
             cf.parse_craft(text, "bad.toml")
         assert msg in str(info.value), str(info.value)
+
+
+# ---- downwash transport delay (HydroParams.downwash_delay) --------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def delayed():
+    m = build_model(dataclasses.replace(ref70(), hydro=HydroParams(downwash_delay=True)))
+    return m, trim(m)
+
+
+def test_delay_fit_is_a_delay():
+    wt = np.linspace(0.01, 5.5, 200)
+    h = delay_response(wt)
+    assert np.abs(np.abs(h) - 1.0).max() < 1e-12
+    assert np.abs(np.degrees(np.angle(h * np.exp(1j * wt)))).max() < 5.0
+
+
+def test_kernel_downwash_delay_matches_transport_time(delayed):
+    """Rear-strip C_L per symmetric front-flap motion (front lift -> downwash) against exp(-i omega l / U)."""
+    m, tr = delayed
+    mq = build_model(ref70())
+    trq = trim(mq)
+    ns = m.strip.shape[0]
+    lay = layout(m)
+    assert lay.delay == slice(I_LIFT + ns, I_LIFT + ns + 4) and lay.n_state == I_LIFT + ns + 4
+    a, _, gx, _ = jacobians(m, tr)
+    _, _, gq, _ = jacobians(mq, trq)
+    tau = m.scal[P_DW_LENGTH] / tr.speed
+    assert 0.6 < tau < 0.8  # 14.5 m at 40 kn
+    flap = [I_DELTA, I_DELTA + 1]
+    dl = lay.delay
+    wt = np.linspace(0.02, 5.5, 120)
+    for j in np.flatnonzero(m.strip[:, S_REAR] > 0.5):
+        row = D_STRIP_H + ns + j
+        qs = gq[row, flap].sum()
+        assert abs(qs) > 1e-3  # the rear strip feels the front flap through the downwash
+        h = np.array([gx[row, flap].sum() + gx[row, dl] @ np.linalg.solve(1j * w / tau * np.eye(4) - a[dl, dl],
+                                                                          a[dl, flap].sum(axis=1)) for w in wt]) / qs
+        mag, ph = _err(h, np.exp(-1j * wt))
+        assert mag < 0.01 and ph < 5.0, (j, mag, ph)
+
+
+def test_delay_trim_is_unchanged(delayed):
+    m, tr = delayed
+    trq = trim(build_model(ref70()))
+    np.testing.assert_allclose(tr.command, trq.command, atol=1e-12)
+    xd, _ = evaluate(m, tr.state, tr.command, calm_view(1))
+    assert np.abs(xd[0, layout(m).delay]).max() < 1e-12
+    both = build_model(dataclasses.replace(ref70(), hydro=HydroParams(downwash_delay=True, unsteady_lift="sears")))
+    trb = trim(both)
+    np.testing.assert_allclose(trb.command, trq.command, atol=1e-12)
+    xd, _ = evaluate(both, trb.state, trb.command, calm_view(1))
+    assert np.abs(xd[0, I_LIFT:]).max() < 1e-12
+    lag = build_model(dataclasses.replace(ref70(), hydro=HydroParams(downwash_delay=True, lift_lag_chords=2.0)))
+    trl = trim(lag)
+    np.testing.assert_allclose(trl.command, trq.command, atol=1e-9)
+    xd, _ = evaluate(lag, trl.state, trl.command, calm_view(1))
+    assert np.abs(xd[0, I_LIFT:]).max() < 1e-9
