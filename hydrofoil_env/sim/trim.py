@@ -148,7 +148,8 @@ def _with_lift(model: CraftModel, state: CoreState, command: np.ndarray, sea) ->
     the strip's states z: evaluated at z = 0 and z = 1, alpha_qs = zdot(0) / (zdot(0) - zdot(1)).
     A front strip's alpha_qs depends on no lift state; a rear strip's depends on the front strips'
     states (downwash), so the rear ones are read in a second pass with the front states set. The
-    filtered angle is then alpha_qs exactly.
+    filtered angle is then alpha_qs exactly. The downwash delay line, if any, is set at rest at the
+    front foils' downwash (:func:`_set_delay`) once the front lift states are set.
     """
     ns = model.strip.shape[0]
     u = np.clip(command, _LO, _HI)
