@@ -15,6 +15,14 @@ water ``v + w x r - R^T v_orbital``. Hull stations are only sampled when they co
 water (``z_keel_NED + zeta_bound > 0``). With ``held`` (the core's ``sea_sampling="step"``) the sea
 of each point is taken from a once-per-step sample (:func:`sample_points`) instead; the point
 positions, depths and velocities are still this state's.
+
+Unsteady lift (``HydroParams.unsteady_lift``): quasi-steady by default; the first-order lag of
+each strip's C_L (``lift_lag_chords``, state I_LIFT + k); or the 2-state Sears filter of each
+strip's effective angle (states I_LIFT + k and I_LIFT + NS + k, :mod:`hydrofoil_env.craft.unsteady`),
+with the strip coefficients evaluated at the filtered angle. The rear strips' downwash is taken
+from the front strips' current (lagged or filtered) lift, or with ``HydroParams.downwash_delay``
+from that lift l/U earlier through a (4, 4) Pade delay line (4 states after the lift states,
+:data:`~hydrofoil_env.craft.unsteady.DELAY_A`).
 """
 
 from __future__ import annotations
@@ -26,7 +34,7 @@ from numba import njit
 
 from ..frames import euler_rates_inline, euler_trig_inline, rzyx_terms_inline
 from .actuators import servo_rate
-from .foils import froude_ratio, strip_coefficients, strip_force
+from .foils import froude_ratio, strip_coefficients, strip_coefficients_at, strip_force
 from .hull import station_force
 from .layout import (
     A_STRIP_VENT,
@@ -72,6 +80,8 @@ from .model import (
     P_AIR_Z,
     P_CLMAX,
     P_DOWNWASH,
+    P_DW_DELAY,
+    P_DW_LENGTH,
     P_EMERGE,
     P_FLAPDRAG,
     P_FROUDE,
@@ -87,6 +97,7 @@ from .model import (
     P_PROX,
     P_RHO,
     P_RHO_AIR,
+    P_SEARS,
     P_T_DESIGN,
     P_T_SLOPE,
     P_T_Z,
@@ -173,6 +184,7 @@ from .sampling import (  # noqa: F401 - re-exported
     sea_sample,
 )
 from .struts import strut_force
+from .unsteady import DELAY_A, SEARS_A1, SEARS_A2, SEARS_B1, SEARS_B2
 
 __all__ = ["LineSet", "derivative", "derivative_inline", "hold_context", "held_point", "hull_row_velocities",
            "line_scratch", "point_lines", "sample_points", "sea_point", "sea_sample"]
@@ -187,6 +199,22 @@ def _accel_reading(r, dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g):
     # a_z = vdot_z + (wdot x r)_z + (w x v_p)_z
     az = dvz + dp * ry - dq * rx + p * vpy - q * vpx
     return gbz - az - g
+
+
+@njit(inline="always")
+def _delayed_downwash(x, xdot, i0, eps, uu, length):
+    """The downwash the rear strips see, eps from tau = length / U earlier (Pade (4, 4), ``DELAY_A``).
+
+    Writes the derivatives of the 4 delay states x[i0:i0 + 4] into ``xdot``.
+    """
+    tau = length / (uu if uu > 1.0 else 1.0)
+    it = 1.0 / tau
+    x1, x2, x3, x4 = x[i0], x[i0 + 1], x[i0 + 2], x[i0 + 3]
+    xdot[i0] = x2 * it
+    xdot[i0 + 1] = x3 * it
+    xdot[i0 + 2] = x4 * it
+    xdot[i0 + 3] = (eps - DELAY_A[0] * x1 - DELAY_A[1] * x2 - DELAY_A[2] * x3 - DELAY_A[3] * x4) * it
+    return eps - 2.0 * (DELAY_A[1] * x2 + DELAY_A[3] * x4)
 
 
 def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full, held, hold, ctx, lines, ln,
@@ -234,6 +262,9 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
     prox = sc[P_PROX]
     emerge = sc[P_EMERGE]
     lag = sc[P_LAG]
+    sears = sc[P_SEARS] > 0.5
+    delay = sc[P_DW_DELAY] > 0.5
+    idl = I_LIFT + (2 * ns if sears else ns)  # first downwash-delay state
     dw = sc[P_DOWNWASH]
     px, py, pz = x[IX], x[IY], x[IZ]
     phi, th, psi = x[IPHI], x[ITHETA], x[IPSI]
@@ -289,6 +320,8 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         if strip[k, S_REAR] > 0.5 and not eps_done:
             eps = dw * fsum / fw if fw > 0.0 else 0.0
             eps_done = True
+            if delay:
+                eps = _delayed_downwash(x, xdot, idl, eps, uu, sc[P_DW_LENGTH])
         rx = strip[k, S_X]
         ry = strip[k, S_Y]
         rz = strip[k, S_Z]
@@ -304,12 +337,28 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         if chord != fr_chord:
             fr_chord = chord
             fr = froude_ratio(math.sqrt(u2 / (g * chord))) if use_froude else 1.0
-        clt, cd, ae = strip_coefficients(h, vx, vz, delta, vent, chord, strip[k, S_A], strip[k, S_INC],
-                                         strip[k, S_TAU], strip[k, S_CD0], strip[k, S_INDK], strip[k, S_BSPAN],
-                                         eps if strip[k, S_REAR] > 0.5 else 0.0, clmax, fr, wave_drag,
-                                         flap_drag, vent_lift, prox, emerge, g, strip[k, S_ICHORD],
-                                         strip[k, S_HB16], iprox, iemerge)
-        if lag > 0.0:
+        if sears:  # 2-state Sears filter of the effective angle, then the nonlinear strip model at it
+            aq = (math.atan2(vz, abs(vx)) + strip[k, S_INC] + strip[k, S_TAU] * delta
+                  - (eps if strip[k, S_REAR] > 0.5 else 0.0))
+            vmag = math.sqrt(vx * vx + vz * vz)
+            rs = 2.0 * (vmag if vmag > 1.0 else 1.0) * strip[k, S_ICHORD]  # ds/dt [1/s]
+            z1 = x[I_LIFT + k]
+            z2 = x[I_LIFT + ns + k]
+            xdot[I_LIFT + k] = rs * SEARS_B1 * (aq - z1)
+            xdot[I_LIFT + ns + k] = rs * SEARS_B2 * (aq - z2)
+            clt, cd, ae = strip_coefficients_at(aq + SEARS_A1 * (z1 - aq) + SEARS_A2 * (z2 - aq), h, vx, vz, delta,
+                                                vent, chord, strip[k, S_A], strip[k, S_CD0], strip[k, S_INDK],
+                                                strip[k, S_BSPAN], clmax, fr, wave_drag, flap_drag, vent_lift, prox,
+                                                emerge, g, strip[k, S_ICHORD], strip[k, S_HB16], iprox, iemerge)
+        else:
+            clt, cd, ae = strip_coefficients(h, vx, vz, delta, vent, chord, strip[k, S_A], strip[k, S_INC],
+                                             strip[k, S_TAU], strip[k, S_CD0], strip[k, S_INDK], strip[k, S_BSPAN],
+                                             eps if strip[k, S_REAR] > 0.5 else 0.0, clmax, fr, wave_drag,
+                                             flap_drag, vent_lift, prox, emerge, g, strip[k, S_ICHORD],
+                                             strip[k, S_HB16], iprox, iemerge)
+        if sears:
+            cl = clt
+        elif lag > 0.0:
             cl = x[I_LIFT + k]
             vmag = math.sqrt(vx * vx + vz * vz)
             tl = lag * chord / (vmag if vmag > 1.0 else 1.0)
@@ -339,6 +388,9 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         if full:
             diag[D_STRIP_H + k] = h
             diag[D_STRIP_H + ns + k] = cl
+    if delay and not eps_done:  # no rear strip: the delay line is inert
+        for j in range(4):
+            xdot[idl + j] = 0.0
     if full:
         diag[D_TAU_FOIL + 0] = X
         diag[D_TAU_FOIL + 1] = Y
