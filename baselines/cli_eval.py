@@ -64,6 +64,7 @@ from hydrofoil_env.cli.paths import check_output_dir, check_output_file, usage_e
 from hydrofoil_env.constants import DEG, FOOT, KNOT
 from hydrofoil_env.control.acs import TUNINGS
 from hydrofoil_env.craft.craft_file import CraftFileError
+from hydrofoil_env.craft.params import CraftParams
 from hydrofoil_env.sea.core_view import SEA_RAMP_S
 from hydrofoil_env.sea.sea_states import sea_state_names
 from hydrofoil_env.sea.spectra import SPECTRA
@@ -366,7 +367,11 @@ def _jsonable(obj: Any) -> Any:
         obj = obj.item()
     if isinstance(obj, float) and not math.isfinite(obj):
         return None
-    return obj
+    if obj is None or isinstance(obj, (str, int, float, bool)):
+        return obj
+    if isinstance(obj, CraftParams):  # a --craft file's parameters in a failed cell's record: its name
+        return obj.name
+    return repr(obj)
 
 
 def write_json(path: str, runs: list[dict[str, Any]], *, failures: list[dict[str, Any]] | None = None,

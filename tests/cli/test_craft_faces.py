@@ -286,3 +286,19 @@ def test_plot_refuses_a_bad_file_and_a_bad_out(capsys, tmp_path, bad_file):
     rc, _, err, _ = _exit(craft_cli.main, ["plot", "ref70", "--out", str(tmp_path)], capsys)
     assert rc == 2 and err == f"hydrofoil-craft: error: --out {tmp_path}: is an existing folder, a file name is " \
                               "needed\n"
+
+
+def test_eval_json_of_a_failed_craft_file_cell_names_the_craft(monkeypatch, capsys, tmp_path, exported):
+    """A cell that fails with ``--craft FILE`` is recorded in the JSON (its craft by name), not a crash."""
+    from baselines import cli_eval
+
+    def boom(kw):
+        raise RuntimeError("solver blew up")
+
+    monkeypatch.setattr(cli_eval, "evaluate", lambda **kw: boom(kw))
+    out = tmp_path / "e.json"
+    rc = cli_eval.main(["--sea", "calm", "--duration-s", "5", "--craft", str(exported), "--workers", "1",
+                        "--no-progress", "--json", str(out)])
+    assert rc == 1 and "RuntimeError: solver blew up" in capsys.readouterr().err
+    fail = json.loads(out.read_text())["failures"][0]
+    assert fail["error_type"] == "RuntimeError" and fail["cell"]["craft"] == "REF-70"
