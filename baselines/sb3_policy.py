@@ -77,11 +77,12 @@ class SB3SensorPolicy:
                                    np.zeros(n), self.scales)
         action, _ = self.sb3.predict(obs[0] if n == 1 else obs, deterministic=True)
         action = np.clip(np.asarray(action, dtype=float).reshape(n, 4), -1.0, 1.0)
+        # the env's own action mapping (envs.spaces.action_to_surfaces), so a model flies here as it trained
         if self.acs is None:
             u = np.repeat(self.trim.command[None, :], n, axis=0)
-            u[:, :4] = action * self.limits
+            u[:, :4] = self._spaces.action_to_surfaces(action, self.limits)
             return u, state
         u, state = self.acs.command(t, measured, x, state)
         u = u.copy()
-        u[:, :4] += self.residual_scale * action * self.limits
+        u[:, :4] = u[:, :4] + self._spaces.action_to_surfaces(action, self.limits, self.residual_scale)
         return u, state
