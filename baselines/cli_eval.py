@@ -358,11 +358,13 @@ def paper_comparison(run: dict[str, Any]) -> str:
 
 
 def _jsonable(obj: Any) -> Any:
-    """Strict-JSON copy: str keys, NumPy scalars as Python, NaN/inf as None (also used by hydrofoil-operability)."""
+    """Strict-JSON copy: str keys, NumPy scalars and arrays as Python, NaN/inf as None (all the JSON writers)."""
     if isinstance(obj, dict):
         return {str(k): _jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
         return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _jsonable(obj.tolist())
     if isinstance(obj, np.generic):
         obj = obj.item()
     if isinstance(obj, float) and not math.isfinite(obj):

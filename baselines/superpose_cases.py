@@ -19,6 +19,7 @@ from hydrofoil_env.sim.trim import trim
 from hydrofoil_env.validation import check_choice, check_range
 
 from .acs_policy import AcsPolicy
+from .cli_eval import _jsonable
 from .evaluate import evaluate, load_controller, metrics_from_trajectory
 
 LINEARISATIONS = ("auto", "statistical", "small-signal")
@@ -223,24 +224,6 @@ def _flight_metrics(trj, warmup: float, ctrl: AcsPolicy, model) -> dict[str, Any
     mass_g = float(np.asarray(model.scal)[P_MASS]) * G
     return metrics_from_trajectory(trj, warmup=warmup, bow_height_setpoint=ctrl.bow_height,
                                    speed_setpoint=ctrl.speed_setpoint, mass_g=mass_g)
-
-
-def _jsonable(x: Any) -> Any:
-    """NaN/inf -> None, numpy scalars/arrays -> Python (strict JSON)."""
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    if isinstance(x, np.ndarray):
-        return _jsonable(x.tolist())
-    if isinstance(x, (np.bool_, bool)):
-        return bool(x)
-    if isinstance(x, (np.integer, int)):
-        return int(x)
-    if isinstance(x, (np.floating, float)):
-        v = float(x)
-        return v if math.isfinite(v) else None
-    return x
 
 
 def superpose_cell(kw: dict[str, Any]) -> dict[str, Any]:
