@@ -26,6 +26,7 @@ from hydrofoil_env.control.acs import (
     acs_command,
     acs_reset,
     overtaking_weight,
+    quartering_weight,
     trough_equivalent,
 )
 from hydrofoil_env.control.design import acs_for_craft
@@ -121,7 +122,8 @@ class AcsPolicy(_Base):
         trim_result: A precomputed trim.
         heading: Wave heading relative to the course [rad] (0 head sea, pi following): the
             operator's sea-direction setting, which weights the crest terms
-            (:func:`~hydrofoil_env.control.acs.overtaking_weight`).
+            (:func:`~hydrofoil_env.control.acs.overtaking_weight`) and the quartering-sea ride
+            height (:func:`~hydrofoil_env.control.acs.quartering_weight`).
     """
 
     def __init__(self, craft: CraftParams | CraftModel | None = None, *, tuning: str = "default",
@@ -137,6 +139,7 @@ class AcsPolicy(_Base):
         self.speed_setpoint = self.trim.speed
         self.heading = check_range("heading", heading, -2.0 * math.pi, 2.0 * math.pi, unit="rad")
         self.crest_weight = float(overtaking_weight(self.heading))
+        self.quartering_weight = float(quartering_weight(self.heading))
 
     def linearised(self, sigma_h: float) -> AcsPolicy:
         """This ACS with its trough ramp statistically linearised for a height-excess RMS ``sigma_h`` [m].
@@ -148,9 +151,9 @@ class AcsPolicy(_Base):
                          params=trough_equivalent(self.params, sigma_h), trim_result=self.trim, heading=self.heading)
 
     def setpoint(self, t: float) -> np.ndarray:
-        """(4,) setpoint at time t: bow height [m], yaw-rate command [rad/s], speed [m/s], crest weight [-]."""
+        """(5,) setpoint at time t: bow height [m], yaw rate [rad/s], speed [m/s], crest and quartering weights."""
         r = self.yaw_rate(t) if callable(self.yaw_rate) else float(self.yaw_rate)
-        return np.array([self.bow_height, r, self.speed_setpoint, self.crest_weight])
+        return np.array([self.bow_height, r, self.speed_setpoint, self.crest_weight, self.quartering_weight])
 
     def initial_state(self, n: int) -> np.ndarray:
         """(n, NS_ACS) controller state at the trim."""

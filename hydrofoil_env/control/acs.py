@@ -55,6 +55,7 @@ from .acs_gains import (  # noqa: F401 - re-exported
     AcsParams,
     acs_params,
     overtaking_weight,
+    quartering_weight,
     trough_equivalent,
     with_gains,
 )
@@ -68,6 +69,7 @@ __all__ = [
     "acs_reset",
     "bank_command",
     "overtaking_weight",
+    "quartering_weight",
     "trough_equivalent",
     "with_gains",
 ]
@@ -100,11 +102,11 @@ NS_ACS = 20
  _G_ALLOC_00, _G_ALLOC_01, _G_ALLOC_10, _G_ALLOC_11, _G_BANK_LIMIT, _G_K_PHI, _G_K_P, _G_K_R, _G_K_RI, _G_K_U,
  _G_K_UI, _G_FLAP_LIMIT, _G_RUDDER_LIMIT, _G_IH_LIMIT, _G_ITH_LIMIT, _G_IR_LIMIT, _G_IU_LIMIT, _G_GRAVITY, _G_DT,
  _G_K_TROUGH_LIN, _G_TROUGH_LIN_REF, _G_K_CREST, _G_CREST_MARGIN, _G_K_CREST_PITCH, _G_CREST_PITCH_LIMIT,
- _G_PITCH_PRIORITY, _G_CREST_LP, _G_CREST_MARGIN_HEAD) = range(47)
-_N_G = 47
+ _G_PITCH_PRIORITY, _G_CREST_LP, _G_CREST_MARGIN_HEAD, _G_H_BIAS_Q) = range(48)
+_N_G = 48
 # setpoint columns: bow-height setpoint [m], yaw-rate command [rad/s], speed setpoint [m/s], overtaking-sea
-# weight [-]
-_S_HEIGHT, _S_YAW_RATE, _S_SPEED, _S_OVERTAKING = range(4)
+# weight [-], quartering-sea weight [-]
+_S_HEIGHT, _S_YAW_RATE, _S_SPEED, _S_OVERTAKING, _S_QUARTERING = range(5)
 
 def bank_command(speed: np.ndarray, yaw_rate_command: np.ndarray, limit: float = 60.0 * DEG) -> np.ndarray:
     """Coordinated-turn bank angle phi_c = atan(U r_c / g) [rad], clipped to +-limit.
@@ -163,10 +165,11 @@ def _check_inputs(state: np.ndarray, measured: np.ndarray, setpoint: np.ndarray,
         raise ValueError(f"measured must have shape ({n}, {N_MEASURED}), got {np.shape(measured)}")
     if sp.ndim == 1:
         sp = sp[None, :]
-    if sp.ndim != 2 or sp.shape[1] not in (3, 4) or sp.shape[0] not in (1, n):
-        raise ValueError(f"setpoint must have shape (3,), (4,), ({n}, 3) or ({n}, 4), got {np.shape(setpoint)}")
-    if sp.shape[1] == 4 and not ((sp[:, 3] >= 0.0) & (sp[:, 3] <= 1.0)).all():
-        raise ValueError(f"setpoint[:, 3] (overtaking-sea weight) must be in [0, 1], got {sp[:, 3]!r}")
+    if sp.ndim != 2 or sp.shape[1] not in (3, 4, 5) or sp.shape[0] not in (1, n):
+        raise ValueError(f"setpoint must have shape (3,), (4,), (5,) or ({n}, 3|4|5), got {np.shape(setpoint)}")
+    for col, what in ((3, "overtaking-sea weight"), (4, "quartering-sea weight")):
+        if sp.shape[1] > col and not ((sp[:, col] >= 0.0) & (sp[:, col] <= 1.0)).all():
+            raise ValueError(f"setpoint[:, {col}] ({what}) must be in [0, 1], got {sp[:, col]!r}")
     if not (isinstance(dt, (int, float, np.floating)) and 0.0 < dt <= 1.0):
         dt = check_range("dt", dt, 0.0, 1.0, lo_open=True, unit="s")
     return x, y, sp, float(dt)
@@ -225,6 +228,7 @@ def _pack(p: AcsParams, dt: float) -> np.ndarray:
     g[_G_PITCH_PRIORITY] = p.pitch_priority
     g[_G_CREST_LP] = math.exp(-2.0 * math.pi * p.crest_lp_hz * dt) if p.crest_lp_hz > 0.0 else 0.0
     g[_G_CREST_MARGIN_HEAD] = p.crest_margin_head
+    g[_G_H_BIAS_Q] = p.height_bias_quartering
     return g
 
 
@@ -267,7 +271,8 @@ def _kernel(g, x, y, sp, cmd, new):  # pragma: no cover - compiled below; mirror
         ct, st = math.cos(theta), math.sin(theta)
         # CG height above the surface under the bow sensor
         h_meas = point_depth_inline(y[i, M_BOW], g[_G_SENSOR_X], g[_G_SENSOR_Y], g[_G_SENSOR_Z], cf, sf, ct, st)
-        h_set = spi[_S_HEIGHT] + g[_G_H_OFFSET]
+        w_q = spi[_S_QUARTERING] if sp.shape[1] > _S_QUARTERING else 0.0  # quartering-sea weight
+        h_set = spi[_S_HEIGHT] + g[_G_H_OFFSET] + w_q * g[_G_H_BIAS_Q]
         init = x[i, K_INIT] > 0.5
         h_prev = x[i, K_H] if init else h_meas
         v_prev = x[i, K_HDOT] if init else 0.0
@@ -372,7 +377,9 @@ def acs_command(p: AcsParams, state: np.ndarray, measured: np.ndarray, setpoint:
         setpoint: (n, 3) or (3,): bow-height setpoint [m] (height of the bow sensor above the
             surface at trim), yaw-rate (helm) command [rad/s], speed setpoint [m/s]; an optional
             4th column is the overtaking-sea weight in [0, 1] that sets the crest margin
-            (:func:`overtaking_weight` of the wave heading; 0 = head sea when absent).
+            (:func:`overtaking_weight` of the wave heading; 0 = head sea when absent) and an
+            optional 5th the quartering-sea weight in [0, 1] that lowers the ride height by
+            ``height_bias_quartering`` (:func:`quartering_weight`; 0 when absent).
         dt: Controller period [s].
 
     Returns:

@@ -88,6 +88,11 @@ class AcsParams:
         height_bias: Ride-height bias added to the bow-height set-point [m] (negative = fly lower,
             foils deeper): the rough-water operating height that balances the foil-broach margin
             (design submergence 1.9 m) against the keel-clearance margin (2.3 m).
+        height_bias_quartering: Further ride-height bias in quartering seas [m] (negative = lower),
+            weighted by the quartering-sea weight (:func:`quartering_weight`, the 5th set-point
+            column): the troughs of a quartering sea unload the forward struts, and the side force
+            of their re-entry at the sideslip built up meanwhile rolls the craft beyond its flap
+            authority (study in :func:`acs_params`, step 6).
         sensor_x: Bow height sensor position forward of the CG [m].
         sensor_y: Bow height sensor position starboard of the CG [m].
         sensor_z: Bow height sensor position below the CG [m].
@@ -134,6 +139,7 @@ class AcsParams:
     alloc: tuple[tuple[float, float], tuple[float, float]] = _ALLOC_REF70
     theta_c: float = 0.0
     height_bias: float = -0.4
+    height_bias_quartering: float = 0.0
     sensor_x: float = 10.0
     sensor_y: float = 0.0
     sensor_z: float = 0.0
@@ -148,13 +154,14 @@ class AcsParams:
     def __post_init__(self) -> None:
         check_choice("AcsParams.tuning", self.tuning, TUNINGS)
         for f in fields(self):
-            if f.name in ("tuning", "alloc", "theta_c", "height_bias", "sensor_x", "sensor_y", "sensor_z",
-                          "accel_fwd_x", "accel_aft_x", "trough_lin_ref"):
+            if f.name in ("tuning", "alloc", "theta_c", "height_bias", "height_bias_quartering", "sensor_x",
+                          "sensor_y", "sensor_z", "accel_fwd_x", "accel_aft_x", "trough_lin_ref"):
                 continue
             lo_open = f.name in ("omega_c", "zeta_c", "flap_limit", "rudder_limit", "bank_limit")
             check_range(f"AcsParams.{f.name}", getattr(self, f.name), 0.0, 1e4, lo_open=lo_open)
         check_range("AcsParams.theta_c", self.theta_c, -0.3, 0.3, unit="rad")
         check_range("AcsParams.height_bias", self.height_bias, -2.0, 2.0, unit="m")
+        check_range("AcsParams.height_bias_quartering", self.height_bias_quartering, -2.0, 2.0, unit="m")
         check_range("AcsParams.trough_lin_ref", self.trough_lin_ref, -20.0, 20.0, unit="m")
         check_range("AcsParams.bank_limit", self.bank_limit, 0.0, 60 * DEG, lo_open=True, unit="rad")
         for name in ("sensor_x", "sensor_y", "sensor_z", "accel_fwd_x", "accel_aft_x"):
@@ -172,7 +179,8 @@ class AcsParams:
 _GAINS: dict[str, dict[str, float]] = {
     "default": dict(omega_c=0.5, zeta_c=0.9, k_h=4.0, k_hdot=0.0, k_hi=0.8, k_a=1.0, k_trough=5.0,
                     trough_margin=0.8, k_theta=25.0, k_q=4.0, k_thetai=2.0, k_qdot=0.0, accel_lp_hz=0.0,
-                    height_bias=-0.4, pitch_priority=1.0, k_crest=3.0, crest_margin=0.1, k_crest_pitch=0.05),
+                    height_bias=-0.4, pitch_priority=1.0, k_crest=3.0, crest_margin=0.1, k_crest_pitch=0.05,
+                    height_bias_quartering=-0.2),
     "paper": dict(omega_c=0.5, zeta_c=0.9, k_h=4.0, k_hdot=0.0, k_hi=0.8, k_a=1.0, k_trough=5.0,
                   trough_margin=0.8, k_theta=4.0, k_q=0.0, k_thetai=0.5, k_qdot=0.0, accel_lp_hz=0.0,
                   height_bias=-0.4),
@@ -257,6 +265,23 @@ def acs_params(model_or_params: object = None, *, tuning: str = "default") -> Ac
        paper case's hull contacts (seeds 11-14: 5.8 -> 3.5 per 600 s) at +15 % RMS
        acceleration, and flying higher with it (height_bias -0.2 to -0.1 m) loses 2-4 of 4
        flights to broach-then-slam: not taken.
+       *Quartering-sea ride height* (2026-12, after the encounter-binned spectral sea of issue 18
+       and the 5-s sea ramp-in). With the new sea the default lost 1 of 8 SS4 quartering flights
+       on the tuning seeds 1000-1007 (135 deg, seed 1001, hull slam at 33 s). Traced: a trough
+       unloads the forward struts (wetted 2.6 -> 0.4 m) and both forward foils come up to
+       0.6 m; without strut side force the craft drifts sideways (sway 0.6 -> 1.4 m/s in 1 s);
+       the re-entering struts then meet that sideslip with 240 kN of side force 4 m below the CG,
+       a roll moment of 1000 kN m against the differential flaps' 900 kN m at their limits, and
+       the craft rolls 23 deg onto the next crest. No descent or roll gain helps (a descent
+       brake on the height-rate estimate never acts, since the estimate is relative to the
+       falling surface; k_phi 3 / k_p 0.4 still loses it); flying lower does. Study (SS4, tuning
+       seeds 1000-1007, 300 s, height_bias -0.4 / -0.5 / -0.6 / -0.7 m): 135 deg loses 1 / 0 /
+       0 / 0 of 8 (0.3 / 0 / 0.2 / 0.2 hull contacts per 600 s); 150 deg 0 / 0 / 1 / 1 of 8
+       (0.2 / 1.2 / 4.2 / 3.2); 180 deg 0 / 0 / 0 / 1 of 8 (0.8 / 1.2 / 2.2 / 4.8); 120 deg
+       0 of 8 at every height. So the lower ride is scheduled on the wave heading
+       (:func:`quartering_weight`: 1 at 135 deg, 0 from 30 deg either side) with
+       ``height_bias_quartering`` = -0.2 m, the middle of the heights that fly 135 deg
+       (-0.5 to -0.7 m), and following and bow seas keep -0.4 m.
     7. Roll (k_phi = 1.5, k_p = 0.2 against a differential-flap roll power of 9.1 1/s^2 per rad and
        roll damping 10.7 1/s), yaw rate (k_r = 1.5, k_ri = 1 against a rudder yaw power of
        4.1 1/s^2 per rad and yaw damping 2.9 1/s) and speed (k_u = 0.6, k_ui = 0.1 against
@@ -369,3 +394,21 @@ def overtaking_weight(heading: np.ndarray | float) -> np.ndarray:
     h = np.abs((np.asarray(heading, dtype=float) + math.pi) % (2.0 * math.pi) - math.pi)
     lo, hi = OVERTAKING_HEADINGS
     return np.clip((h - lo) / (hi - lo), 0.0, 1.0)
+
+
+QUARTERING_HEADING = 135.0 * DEG
+"""|Wave heading| [rad] of full quartering-sea weight."""
+QUARTERING_HALF_WIDTH = 30.0 * DEG
+"""Half-width [rad] of the quartering-sea weight's triangle about :data:`QUARTERING_HEADING`."""
+
+
+def quartering_weight(heading: np.ndarray | float) -> np.ndarray:
+    """Weight in [0, 1] of the quartering-sea ride height for a wave heading [rad] (0 head, pi following).
+
+    The operator's sea-direction setting, as for :func:`overtaking_weight`: 1 at 135 deg, falling
+    linearly to 0 at 105 and 165 deg (0 in head, bow, beam and following seas). In a quartering
+    sea the craft flies lower by ``AcsParams.height_bias_quartering``; the study is in
+    :func:`acs_params` (step 6).
+    """
+    h = np.abs((np.asarray(heading, dtype=float) + math.pi) % (2.0 * math.pi) - math.pi)
+    return np.clip(1.0 - np.abs(h - QUARTERING_HEADING) / QUARTERING_HALF_WIDTH, 0.0, 1.0)

@@ -141,10 +141,10 @@ class Batch:
         self._trims: dict[float, tuple[TrimResult, float]] = {}
         self._acs = None
         if cfg.control == "residual":
-            from ..control.acs import acs_command, acs_reset, overtaking_weight
+            from ..control.acs import acs_command, acs_reset, overtaking_weight, quartering_weight
             from ..control.design import acs_for_craft
 
-            self._acs = (acs_reset, acs_command, overtaking_weight)  # functions pickle by reference
+            self._acs = (acs_reset, acs_command, overtaking_weight, quartering_weight)  # pickle by reference
             self.acs_p = acs_for_craft(self.model, tuning=cfg.acs_tuning)[0]  # REF-70's gains, or designed
         self.sea = SeaBatch(cfg.sea, n, cfg.n_components, cfg.physics_dt, cfg.sea_ramp_s)
         tr, _ = self.trim_at(kn_to_mps(40.0))
@@ -162,6 +162,7 @@ class Batch:
         self.episodes: list[Episode | None] = [None] * n
         self.sn_speed = np.zeros(n)
         self.crest_w = np.zeros(n)  # the residual ACS's overtaking-sea weight (control.acs.overtaking_weight)
+        self.quart_w = np.zeros(n)  # and its quartering-sea weight (control.acs.quartering_weight)
         self._wv = weight_vector(cfg.reward_weights)
         self._no_noise = np.zeros((0, N_SENS))
         self._max_steps = 0 if cfg.max_episode_steps is None else int(cfg.max_episode_steps)
@@ -238,6 +239,7 @@ class Batch:
             self.psi_ref[i] = tr.state.x[0, IPSI]
             self.sn_speed[i] = ep.speed
             self.crest_w[i] = self._acs[2](ep.heading) if self._acs is not None else 0.0
+            self.quart_w[i] = self._acs[3](ep.heading) if self._acs is not None else 0.0
             self.episodes[i] = ep
             self.sea.set_row(i, sea, 0.0)
         if self._acs is not None:
@@ -260,7 +262,7 @@ class Batch:
         cfg = self.cfg
         if self._acs is None:
             return direct_command(action, self.limits, self.u)
-        setpoint = np.stack([self.h_set, np.zeros(self.n), self.v_set, self.crest_w], axis=1)
+        setpoint = np.stack([self.h_set, np.zeros(self.n), self.v_set, self.crest_w, self.quart_w], axis=1)
         u, self.acs_state = self._acs[1](self.acs_p, self.acs_state, self.measured, setpoint, cfg.dt)
         u = np.array(u, dtype=float)
         if cfg.residual_scale > 0.0:

@@ -70,7 +70,8 @@ def acs_command_reference(p: AcsParams, state: np.ndarray, measured: np.ndarray,
     lever = -p.sensor_x * st + p.sensor_y * ct * sf + p.sensor_z * ct * cf
     h_meas = y[:, M_BOW] + lever  # CG height above the surface under the sensor [m]
     lever_c = -p.sensor_x * math.sin(p.theta_c) + p.sensor_z * math.cos(p.theta_c)
-    h_set = sp[:, 0] + lever_c + p.height_bias
+    w_q = sp[:, 4] if sp.shape[1] > 4 else np.zeros(n)  # quartering-sea weight
+    h_set = sp[:, 0] + lever_c + p.height_bias + w_q * p.height_bias_quartering
     init = x[:, K_INIT] > 0.5
     h_prev = np.where(init, x[:, K_H], h_meas)
     v_prev = np.where(init, x[:, K_HDOT], 0.0)

@@ -15,6 +15,7 @@ from hydrofoil_env.control.acs import (
     acs_reset,
     bank_command,
     overtaking_weight,
+    quartering_weight,
 )
 from hydrofoil_env.craft.layout import SENSOR_NAMES
 
@@ -168,15 +169,15 @@ def test_compiled_law_equals_numpy_reference():
     rng = np.random.default_rng(5)
     cases = (("default", {}, 3), ("paper", {}, 3), ("default", dict(k_trough_lin=0.7, trough_lin_ref=-0.3), 3),
              ("default", dict(k_crest=8.0, crest_lp_hz=0.4, crest_margin=0.0), 4),
-             ("paper", dict(pitch_priority=1.0, k_crest=3.0, k_crest_pitch=0.05), 4))
+             ("paper", dict(pitch_priority=1.0, k_crest=3.0, k_crest_pitch=0.05), 4), ("default", {}, 5))
     for tuning, lin, cols in cases:
         p = replace(acs_params(tuning=tuning), accel_lp_hz=1.5, k_qdot=0.5, **lin)
         s1 = s2 = acs_reset(p, np.repeat(TRIM[None], 6, 0))
         for _ in range(200):
             y = level(6) + rng.normal(0, 0.5, (6, 11))
             sp = np.array([H0, rng.normal(0, 0.1), U])
-            if cols == 4:  # per-craft overtaking-sea weights, the crest terms on
-                sp = np.column_stack([np.tile(sp, (6, 1)), rng.uniform(0.0, 1.0, 6)])
+            if cols >= 4:  # per-craft overtaking-sea (and quartering-sea) weights, the crest terms on
+                sp = np.column_stack([np.tile(sp, (6, 1)), rng.uniform(0.0, 1.0, (6, cols - 3))])
             u1, s1 = acs_command(p, s1, y, sp, 0.05)
             u2, s2 = acs_command_reference(p, s2, y, sp, 0.05)
             np.testing.assert_allclose(u1, u2, rtol=0, atol=1e-13)
@@ -238,6 +239,36 @@ def replace_params(p, **kw):
 def test_overtaking_weight_fades_in_from_beam_to_quartering_seas():
     h = np.array([0.0, 45.0, 90.0, 105.0, 120.0, 135.0, 180.0, -135.0, -105.0, 270.0, 360.0]) * DEG
     np.testing.assert_allclose(overtaking_weight(h), [0, 0, 0, 0.5, 1, 1, 1, 1, 0.5, 0, 0], atol=1e-12)
+
+
+def test_quartering_weight_peaks_at_135_deg_and_is_mirror_symmetric():
+    h = np.array([0.0, 90.0, 105.0, 120.0, 135.0, 150.0, 165.0, 180.0, -135.0, -120.0, 225.0, 495.0]) * DEG
+    np.testing.assert_allclose(quartering_weight(h), [0, 0, 0, 0.5, 1, 0.5, 0, 0, 1, 0.5, 1, 1], atol=1e-12)
+
+
+def test_quartering_weight_lowers_the_ride_height_by_the_quartering_bias():
+    """Weight w in the 5th set-point column is the same law as a ride-height bias lowered by w times
+    ``height_bias_quartering``; weight 0 (or 3/4 columns) is the plain law, and REF-70 flies 0.2 m lower."""
+    p = acs_params()
+    assert p.height_bias_quartering == pytest.approx(-0.2)
+    rng = np.random.default_rng(3)
+    y = level(4) + rng.normal(0, 0.01, (4, 11))
+    s = acs_reset(p, np.repeat(TRIM[None], 4, 0))
+    w = np.array([0.0, 0.3, 1.0, 0.7])
+    sp5 = np.column_stack([np.tile([H0, 0.0, U, 1.0], (4, 1)), w])
+    u5, s5 = acs_command(p, s, y, sp5, 0.05)
+    for i in range(4):
+        q = acs.with_gains(p, height_bias=p.height_bias + w[i] * p.height_bias_quartering)
+        ui, si = acs_command(q, s[i:i + 1], y[i:i + 1], np.array([H0, 0.0, U, 1.0]), 0.05)
+        np.testing.assert_allclose(u5[i], ui[0], rtol=0, atol=1e-15)
+        np.testing.assert_allclose(s5[i], si[0], rtol=0, atol=1e-15)
+    u4, _ = acs_command(p, s, y, np.tile([H0, 0.0, U, 1.0], (4, 1)), 0.05)
+    np.testing.assert_array_equal(u4[0], u5[0])
+    assert not np.array_equal(u4[2], u5[2])
+    with pytest.raises(ValueError, match="quartering-sea weight"):
+        acs_command(p, s, y, np.array([H0, 0.0, U, 1.0, -0.1]), 0.05)
+    with pytest.raises(ValueError, match="height_bias_quartering"):
+        acs.with_gains(p, height_bias_quartering=3.0)
 
 
 def test_crest_terms_climb_and_pitch_up_only_in_an_overtaking_sea():

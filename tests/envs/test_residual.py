@@ -7,19 +7,20 @@ import pytest
 from envhelpers import make
 
 from hydrofoil_env.control import acs_command, acs_params, acs_reset
-from hydrofoil_env.control.acs import overtaking_weight
+from hydrofoil_env.control.acs import overtaking_weight, quartering_weight
 from hydrofoil_env.craft.layout import SENSOR_NAMES
 from hydrofoil_env.sim import PHYSICS_DT, simulate
 
 AZ = SENSOR_NAMES.index("az_steering")
 
 
-def _acs(model, tr, h_set, weight=0.0, tuning="default"):
+def _acs(model, tr, h_set, weight=0.0, tuning="default", quartering=0.0):
     """``simulate``'s command callable for the ACS at 20 Hz from the trim (the env's residual mode with a
-    zero action; ``weight`` is the overtaking-sea weight of the episode's heading)."""
+    zero action; ``weight`` and ``quartering`` are the overtaking- and quartering-sea weights of the
+    episode's heading)."""
     p = acs_params(model, tuning=tuning)
     state = {"s": acs_reset(p, tr.command[None])}
-    setpoint = np.array([[h_set, 0.0, tr.speed, weight]])
+    setpoint = np.array([[h_set, 0.0, tr.speed, weight, quartering]])
 
     def acs(t, measured, st):
         u, state["s"] = acs_command(p, state["s"], measured, setpoint, 0.05)
@@ -48,7 +49,9 @@ def test_zero_residual_equals_simulate_with_acs(kwargs):
     # the env sets its ACS for the episode's wave heading (crest terms from 120 deg)
     w = float(overtaking_weight(np.deg2rad(kwargs.get("heading_deg", 0.0))))
     assert w == (1.0 if kwargs.get("heading_deg", 0.0) >= 120.0 else 0.0)
-    acs = _acs(b.model, tr, h_set, w, kwargs.get("acs_tuning", "default"))
+    wq = float(quartering_weight(np.deg2rad(kwargs.get("heading_deg", 0.0))))
+    assert wq == pytest.approx(0.5 if kwargs.get("heading_deg", 0.0) == 150.0 else 0.0)
+    acs = _acs(b.model, tr, h_set, w, kwargs.get("acs_tuning", "default"), wq)
 
     dt, every = b.cfg.physics_dt, b.cfg.n_substeps
     assert dt == PHYSICS_DT  # the env's default step is the one of simulate / hydrofoil-eval
