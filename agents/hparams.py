@@ -126,6 +126,12 @@ def build_algo_kwargs(algo: str, hp: dict[str, Any], n_actions: int) -> dict[str
             raise ValueError(f"policy_kwargs.activation_fn must be one of {', '.join(_ACTIVATIONS)}, got {act!r}")
         pk["activation_fn"] = {"tanh": nn.Tanh, "relu": nn.ReLU, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}[act]
     kw["policy_kwargs"] = pk
+    if kw.get("policy") == "MirrorMlpPolicy":  # the port/starboard-equivariant policy (agents/mirror_policy.py)
+        if algo != "ppo":
+            raise ValueError(f"policy MirrorMlpPolicy is for ppo (an actor-critic policy), not {algo}")
+        from .mirror_policy import MirrorMlpPolicy
+
+        kw["policy"] = MirrorMlpPolicy
     sigma = hp.get("action_noise_sigma")
     if sigma is not None:
         from stable_baselines3.common.noise import NormalActionNoise
