@@ -81,3 +81,24 @@ def test_mirror_policy_is_exactly_equivariant(tmp_path):
     np.testing.assert_array_equal(back.predict(o, deterministic=True)[0], a)
     with pytest.raises(ValueError, match="for ppo"):
         build_algo_kwargs("sac", {"policy": "MirrorMlpPolicy"}, n_actions=4)
+
+
+def test_shipped_whole_envelope_policy_loads_and_is_mirror_equivariant():
+    """agents/policies/ppo_residual_mirror_ss2345: one loader gives the policy and its env; +h and -h alike."""
+    pytest.importorskip("stable_baselines3")
+    import gymnasium as gym
+
+    import hydrofoil_env  # noqa: F401 - registers the env
+    from baselines import load_policy
+
+    policy, env_kwargs = load_policy("agents/policies/ppo_residual_mirror_ss2345/best_model.zip")
+    assert type(policy.policy).__name__ == "MirrorMlpPolicy"
+    assert env_kwargs["control"] == "residual" and env_kwargs["residual_scale"] == 0.25
+    o = np.random.default_rng(7).normal(0, 1, (64, len(OBS_NAMES))).astype(np.float32)
+    a, _ = policy.predict(o, deterministic=True)
+    np.testing.assert_allclose(policy.predict(mirror_obs(o), deterministic=True)[0], mirror_action(a), atol=1e-6)
+    env = gym.make("hydrofoil_env/Seakeeping-v0", sea_state=3, heading_deg=60.0, **env_kwargs)
+    obs, _ = env.reset(seed=0)
+    for _ in range(20):
+        obs, _, term, trunc, _ = env.step(policy.predict(obs, deterministic=True)[0])
+        assert not (term or trunc)
