@@ -281,7 +281,12 @@ def acs_params(model_or_params: object = None, *, tuning: str = "default") -> Ac
        0 of 8 at every height. So the lower ride is scheduled on the wave heading
        (:func:`quartering_weight`: 1 at 135 deg, 0 from 30 deg either side) with
        ``height_bias_quartering`` = -0.2 m, the middle of the heights that fly 135 deg
-       (-0.5 to -0.7 m), and following and bow seas keep -0.4 m.
+       (-0.5 to -0.7 m), and every other heading keeps -0.4 m. Held-out seeds 5000-5004 then
+       lose 0 of 75 (SS2-4 x 0/45/90/135/180 deg; ``benchmarks/acs_envelope.py``). What remains
+       (tuning seeds 1000-1011, SS4): 1 of 12 lost at 165 deg, a following-sea trough after a
+       crest brings the forward foils to 0.2 m and the bow drops onto the next crest; k_trough
+       10 or omega_c 0.7 / 1.0 rad/s move such a loss between seeds and headings (1-2 of 24-36
+       runs each, 120-180 deg) without removing it, so neither was taken.
     7. Roll (k_phi = 1.5, k_p = 0.2 against a differential-flap roll power of 9.1 1/s^2 per rad and
        roll damping 10.7 1/s), yaw rate (k_r = 1.5, k_ri = 1 against a rudder yaw power of
        4.1 1/s^2 per rad and yaw damping 2.9 1/s) and speed (k_u = 0.6, k_ui = 0.1 against
