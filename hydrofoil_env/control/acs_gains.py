@@ -273,8 +273,9 @@ def acs_params(model_or_params: object = None, *, tuning: str = "default") -> Ac
        the re-entering struts then meet that sideslip with 240 kN of side force 4 m below the CG,
        a roll moment of 1000 kN m against the differential flaps' 900 kN m at their limits, and
        the craft rolls 23 deg onto the next crest. No descent or roll gain helps (a descent
-       brake on the height-rate estimate never acts, since the estimate is relative to the
-       falling surface; k_phi 3 / k_p 0.4 still loses it); flying lower does. Study (SS4, tuning
+       brake on the height-rate estimate, k 1-4 1/s beyond 1 m/s, never acts, since the
+       estimate is relative to the falling surface; beyond 0.5 m/s it acts and still loses the
+       flight; k_phi 3 / k_p 0.4 loses it too); flying lower does. Study (SS4, tuning
        seeds 1000-1007, 300 s, height_bias -0.4 / -0.5 / -0.6 / -0.7 m): 135 deg loses 1 / 0 /
        0 / 0 of 8 (0.3 / 0 / 0.2 / 0.2 hull contacts per 600 s); 150 deg 0 / 0 / 1 / 1 of 8
        (0.2 / 1.2 / 4.2 / 3.2); 180 deg 0 / 0 / 0 / 1 of 8 (0.8 / 1.2 / 2.2 / 4.8); 120 deg
