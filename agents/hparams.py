@@ -12,14 +12,17 @@ import inspect
 import os
 from typing import Any
 
-__all__ = ["ALGOS", "ENV_ID", "EXTRA_KEYS", "algo_class", "apply_overrides", "build_algo_kwargs", "load_hyperparams",
-           "parse_override"]
+__all__ = ["ALGOS", "ENV_ID", "EXTRA_KEYS", "MIRROR_POLICY", "algo_class", "apply_overrides", "build_algo_kwargs",
+           "load_hyperparams", "parse_override"]
 
 ENV_ID = "hydrofoil_env/Seakeeping-v0"
 """The environment block read from each YAML file."""
 
 ALGOS = ("ppo", "sac", "td3")
 """Supported stable-baselines3 algorithms."""
+
+MIRROR_POLICY = "MirrorMlpPolicy"
+"""``policy:`` value that selects :class:`agents.mirror_policy.MirrorMlpPolicy` (PPO only)."""
 
 EXTRA_KEYS = ("policy", "policy_kwargs", "env_kwargs", "max_episode_steps", "action_noise_sigma")
 """Keys that are not constructor arguments of the algorithm (``action_noise_sigma``: off-policy only)."""
@@ -126,7 +129,7 @@ def build_algo_kwargs(algo: str, hp: dict[str, Any], n_actions: int) -> dict[str
             raise ValueError(f"policy_kwargs.activation_fn must be one of {', '.join(_ACTIVATIONS)}, got {act!r}")
         pk["activation_fn"] = {"tanh": nn.Tanh, "relu": nn.ReLU, "elu": nn.ELU, "leaky_relu": nn.LeakyReLU}[act]
     kw["policy_kwargs"] = pk
-    if kw.get("policy") == "MirrorMlpPolicy":  # the port/starboard-equivariant policy (agents/mirror_policy.py)
+    if kw.get("policy") == MIRROR_POLICY:  # the port/starboard-equivariant policy (agents/mirror_policy.py)
         if algo != "ppo":
             raise ValueError(f"policy MirrorMlpPolicy is for ppo (an actor-critic policy), not {algo}")
         from .mirror_policy import MirrorMlpPolicy

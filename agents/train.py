@@ -220,7 +220,7 @@ def _check_algo_kwargs(algo: str, hp: dict[str, Any], env_kwargs: dict[str, Any]
     """Build the model once on a 1-env adapter, so a bad hyperparameter value fails before the run starts."""
     kwargs = hparams.build_algo_kwargs(algo, hp, n_actions=4)
     venv = make_vec_env({"env_kwargs": env_kwargs, "max_episode_steps": max_steps}, 1)
-    if hp.get("policy") == "MirrorMlpPolicy":  # its mirror maps hold only for a centreline-symmetric craft
+    if hp.get("policy") == hparams.MIRROR_POLICY:  # its mirror maps hold only for a centreline-symmetric craft
         from hydrofoil_env.envs.mirror import check_mirror_symmetric
 
         check_mirror_symmetric(venv.batch.model)

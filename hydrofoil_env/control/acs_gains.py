@@ -389,6 +389,11 @@ OVERTAKING_HEADINGS = (90.0 * DEG, 120.0 * DEG)
 """|Wave heading| [rad] where the crest terms fade in (0 at the first, full from the second)."""
 
 
+def _abs_heading(heading: np.ndarray | float) -> np.ndarray:
+    """|wave heading| wrapped to [0, pi] [rad]: the heading weights are port/starboard symmetric."""
+    return np.abs((np.asarray(heading, dtype=float) + math.pi) % (2.0 * math.pi) - math.pi)
+
+
 def overtaking_weight(heading: np.ndarray | float) -> np.ndarray:
     """Weight in [0, 1] of the crest-avoidance terms for a wave heading [rad] (0 head, pi following).
 
@@ -397,7 +402,7 @@ def overtaking_weight(heading: np.ndarray | float) -> np.ndarray:
     and following seas (|heading| >= 120 deg), where it overtakes long, slowly encountered crests
     that it must climb over; linear between. The trade-off study is in :func:`acs_params` (step 6).
     """
-    h = np.abs((np.asarray(heading, dtype=float) + math.pi) % (2.0 * math.pi) - math.pi)
+    h = _abs_heading(heading)
     lo, hi = OVERTAKING_HEADINGS
     return np.clip((h - lo) / (hi - lo), 0.0, 1.0)
 
@@ -416,5 +421,5 @@ def quartering_weight(heading: np.ndarray | float) -> np.ndarray:
     sea the craft flies lower by ``AcsParams.height_bias_quartering``; the study is in
     :func:`acs_params` (step 6).
     """
-    h = np.abs((np.asarray(heading, dtype=float) + math.pi) % (2.0 * math.pi) - math.pi)
+    h = _abs_heading(heading)
     return np.clip(1.0 - np.abs(h - QUARTERING_HEADING) / QUARTERING_HALF_WIDTH, 0.0, 1.0)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..craft.model import S_CHORD, S_X, S_Y, S_Z
 from .spaces import ACTION_NAMES, OBS_NAMES
 
 __all__ = ["ACTION_MIRROR", "OBS_MIRROR", "check_mirror_symmetric", "mirror_action", "mirror_obs"]
@@ -18,8 +19,7 @@ __all__ = ["ACTION_MIRROR", "OBS_MIRROR", "check_mirror_symmetric", "mirror_acti
 _OBS_RULE = {"phi": ("phi", -1.0), "p": ("p", -1.0), "r": ("r", -1.0), "heading_error": ("heading_error", -1.0),
              "delta_port": ("delta_stbd", 1.0), "delta_stbd": ("delta_port", 1.0),
              "delta_rudder": ("delta_rudder", -1.0)}
-_ACT_RULE = {"delta_port": ("delta_stbd", 1.0), "delta_stbd": ("delta_port", 1.0),
-             "delta_rudder": ("delta_rudder", -1.0)}
+_ACT_RULE = {k: v for k, v in _OBS_RULE.items() if k in ACTION_NAMES}  # the actions are the surface channels
 
 
 def _table(names: tuple[str, ...], rule: dict[str, tuple[str, float]]) -> tuple[np.ndarray, np.ndarray]:
@@ -46,6 +46,11 @@ def mirror_action(action: np.ndarray) -> np.ndarray:
     return np.asarray(action)[..., src] * sign.astype(np.asarray(action).dtype)
 
 
+def _sorted_rows(a: np.ndarray) -> np.ndarray:
+    """Rows sorted by (x, y)."""
+    return a[np.lexsort((a[:, 1], a[:, 0]))]
+
+
 def check_mirror_symmetric(model, *, atol: float = 1e-9) -> None:
     """Raise ``ValueError`` unless the craft is symmetric about its centreline (so the mirror maps hold).
 
@@ -56,13 +61,9 @@ def check_mirror_symmetric(model, *, atol: float = 1e-9) -> None:
     if np.abs(sens[:, 1]).max() > atol:
         raise ValueError("the mirror-symmetric policy needs a craft with its sensors on the centreline "
                          f"(sensor y = {sens[:, 1].tolist()} m)")
-    from ..craft.model import S_CHORD, S_X, S_Y, S_Z
-
-    st = np.asarray(model.strip, dtype=float)
-    key = lambda a: a[np.lexsort((a[:, 1], a[:, 0]))]  # noqa: E731 - rows sorted by (x, y)
-    a = st[:, [S_X, S_Y, S_Z, S_CHORD]]
-    b = a * np.array([1.0, -1.0, 1.0, 1.0])
-    if not np.allclose(key(a), key(b), atol=1e-6):
+    a = np.asarray(model.strip, dtype=float)[:, [S_X, S_Y, S_Z, S_CHORD]]
+    b = a * np.array([1.0, -1.0, 1.0, 1.0])  # the strips reflected in the centre plane
+    if not np.allclose(_sorted_rows(a), _sorted_rows(b), atol=1e-6):
         raise ValueError("the mirror-symmetric policy needs a craft whose strips are symmetric about the centreline")
     servo = np.asarray(model.servo, dtype=float)
     if not np.allclose(servo[0], servo[1]):
