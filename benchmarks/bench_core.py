@@ -14,7 +14,7 @@ time of this process is reported too, because the machine may be shared.
 Usage::
 
     python benchmarks/bench_core.py [--json OUT.json] [--quick] [--dt 0.01] [--seconds 2] [--sea-sampling stage,step]
-        [--unsteady-lift quasi_steady|lag|sears] [--downwash-delay]
+        [--unsteady-lift quasi_steady|lag|sears|theodorsen_sears] [--downwash-delay] [--wave-inertia]
 
 Targets on the 2-core reference machine: >= 150,000 steps/s for one craft, >= 600,000 batched.
 """
@@ -105,9 +105,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--unsteady-lift", default="quasi_steady", choices=list(UNSTEADY_LIFT_MODELS),
                     help="HydroParams.unsteady_lift of the craft (lag: lift_lag_chords = 2)")
     ap.add_argument("--downwash-delay", action="store_true", help="HydroParams.downwash_delay on")
+    ap.add_argument("--wave-inertia", action="store_true", help="HydroParams.wave_inertia on")
     args = ap.parse_args(argv)
     p = ref70()
     hydro = replace(p.hydro, unsteady_lift=args.unsteady_lift, downwash_delay=args.downwash_delay,
+                    wave_inertia=args.wave_inertia,
                     lift_lag_chords=2.0 if args.unsteady_lift == "lag" else p.hydro.lift_lag_chords)
     model = build_model(replace(p, hydro=hydro))
     tr = trim(model)
@@ -126,6 +128,7 @@ def main(argv: list[str] | None = None) -> int:
                       f"{row.get('steps', 0):>9}{row.get('wall_s', float('nan')):>9.2f}", flush=True)
     meta = {"python": sys.version.split()[0], "machine": platform.machine(), "cpus": os.cpu_count(),
             "unsteady_lift": args.unsteady_lift, "downwash_delay": args.downwash_delay,
+            "wave_inertia": args.wave_inertia,
             "load_avg_1min": os.getloadavg()[0] if hasattr(os, "getloadavg") else None}
     print(f"cpus {meta['cpus']}, load average {meta['load_avg_1min']}")
     if args.json is not None:

@@ -22,7 +22,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from ..craft.layout import C_THROTTLE, D_SENS, I_DELTA, IP, IR, IU, IW, N_SENS
-from ..craft.model import P_DW_DELAY, P_LAG, P_SEARS, P_SENSOR_LAG, CraftModel, build_model
+from ..craft.model import P_DW_DELAY, P_LAG, P_SEARS, P_SENSOR_LAG, P_WAVE_INERTIA, CraftModel, build_model
 from ..craft.params import CraftParams
 from ..sea.core_view import calm_view
 from ..sim.core import evaluate
@@ -327,11 +327,11 @@ def design_acs(model: CraftModel | object, *, tuning: str = "default", speed: fl
 
 _REF70_MODEL: list[CraftModel] = []  # REF-70's model arrays, built once for is_ref70
 _SENSOR_QUALITY = ("height_noise", "gyro_noise", "rate_noise", "accel_noise", "speed_noise", "lag")
-_LIFT_OPTIONS = (P_LAG, P_SEARS, P_DW_DELAY)  # the unsteady-lift model's switches (modelling options, not the craft)
+_LIFT_OPTIONS = (P_LAG, P_SEARS, P_DW_DELAY, P_WAVE_INERTIA)  # unsteady-hydrodynamics switches (options, not the craft)
 
 
 def quasi_steady_lift(model: CraftModel) -> CraftModel:
-    """``model`` with the unsteady-lift options and the downwash delay off (the same object if they already are)."""
+    """``model`` with the unsteady-lift, downwash-delay and wave-inertia options off (the same object if they are)."""
     if not any(model.scal[j] != 0.0 for j in _LIFT_OPTIONS):
         return model
     sc = model.scal.copy()

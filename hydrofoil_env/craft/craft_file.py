@@ -262,9 +262,9 @@ def _from_document(doc: dict, source: str) -> CraftParams:
             rd.bounded("[hydro]", _key(_HYDRO, "rewet_depth"), kw["rewet_depth"], kw["vent_inception"], 5.0,
                        "at least vent_inception_chords")
             model = kw.get("unsteady_lift", "quasi_steady")
-            if model == "sears" and kw["lift_lag_chords"] != 0.0:
-                raise rd.fail("[hydro]", f"unsteady_lift = 'sears' replaces the lag: lift_lag_chords must be 0 chords, "
-                                         f"got {_short(kw['lift_lag_chords'])}")
+            if model in ("sears", "theodorsen_sears") and kw["lift_lag_chords"] != 0.0:
+                raise rd.fail("[hydro]", f"unsteady_lift = {model!r} replaces the lag: lift_lag_chords must be 0 "
+                                         f"chords, got {_short(kw['lift_lag_chords'])}")
             if model == "lag" and kw["lift_lag_chords"] == 0.0:
                 raise rd.fail("[hydro]", "unsteady_lift = 'lag' needs lift_lag_chords > 0 chords, got 0.0")
         parts[name] = _build(rd, f"[{name}]", cls, kw)

@@ -209,10 +209,12 @@ _HYDRO = (
     _num("lift_lag_chords", "lift_lag_chords", "chords", "unsteady-lift lag tau = lift_lag_chords * c / U (0 = off)",
          0.0, 20.0),
     _choice("unsteady_lift", "unsteady_lift", "unsteady lift per strip (optional key; sears: 2-state Sears filter, "
-            "lift_lag_chords = 0; lag: lift_lag_chords > 0)", UNSTEADY_LIFT_MODELS,
-            optional=True),
+            "theodorsen_sears: Sears on the gust, Theodorsen on the motion, both lift_lag_chords = 0; "
+            "lag: lift_lag_chords > 0)", UNSTEADY_LIFT_MODELS, optional=True),
     _Key("downwash_delay", "downwash_delay", "bool", "", "transport delay l/U of the downwash at the rear foil "
          "(4th-order Pade; optional key)", optional=True),
+    _Key("wave_inertia", "wave_inertia", "bool", "", "added mass x orbital acceleration at each strip "
+         "(optional key)", optional=True),
 )
 
 _AIR = (

@@ -19,7 +19,10 @@ positions, depths and velocities are still this state's.
 Unsteady lift (``HydroParams.unsteady_lift``): quasi-steady by default; the first-order lag of
 each strip's C_L (``lift_lag_chords``, state I_LIFT + k); or the 2-state Sears filter of each
 strip's effective angle (states I_LIFT + k and I_LIFT + NS + k, :mod:`hydrofoil_env.craft.unsteady`),
-with the strip coefficients evaluated at the filtered angle. The rear strips' downwash is taken
+with the strip coefficients evaluated at the filtered angle; or (``"theodorsen_sears"``) that filter on
+the orbital gust's part of the angle and R. T. Jones' Theodorsen filter on the rest (I_LIFT + 2 NS + k,
+I_LIFT + 3 NS + k). With ``HydroParams.wave_inertia`` each strip adds its added mass times the rate of
+its body-z orbital velocity along its path (sampled by central difference, no state). The rear strips' downwash is taken
 from the front strips' current (lagged or filtered) lift, or with ``HydroParams.downwash_delay``
 from that lift l/U earlier through a (4, 4) Pade delay line (4 states after the lift states,
 :data:`~hydrofoil_env.craft.unsteady.DELAY_A`).
@@ -34,7 +37,7 @@ from numba import njit
 
 from ..frames import euler_rates_inline, euler_trig_inline, rzyx_terms_inline
 from .actuators import servo_rate
-from .foils import froude_ratio, strip_coefficients, strip_coefficients_at, strip_force
+from .foils import froude_ratio, smoothstep, strip_coefficients, strip_coefficients_at, strip_force
 from .hull import station_force
 from .layout import (
     A_STRIP_VENT,
@@ -104,6 +107,7 @@ from .model import (
     P_U_DESIGN,
     P_VENT_LIFT,
     P_VNOZZLE,
+    P_WAVE_INERTIA,
     P_WAVEDRAG,
     S_A,
     S_ACT,
@@ -116,6 +120,7 @@ from .model import (
     S_ICHORD,
     S_INC,
     S_INDK,
+    S_MA,
     S_PAIR,
     S_REAR,
     S_TAU,
@@ -165,6 +170,9 @@ from .sampling import (  # noqa: F401 - re-exported
     LN_NOW,
     N_CTX,
     N_SB,
+    SB_AD,
+    SB_AE,
+    SB_AN,
     SB_FLAG,
     SB_VD,
     SB_VE,
@@ -184,7 +192,17 @@ from .sampling import (  # noqa: F401 - re-exported
     sea_sample,
 )
 from .struts import strut_force
-from .unsteady import DELAY_A, SEARS_A1, SEARS_A2, SEARS_B1, SEARS_B2
+from .unsteady import (
+    DELAY_A,
+    SEARS_A1,
+    SEARS_A2,
+    SEARS_B1,
+    SEARS_B2,
+    THEO_A1,
+    THEO_A2,
+    THEO_B1,
+    THEO_B2,
+)
 
 __all__ = ["LineSet", "derivative", "derivative_inline", "hold_context", "held_point", "hull_row_velocities",
            "line_scratch", "point_lines", "sample_points", "sea_point", "sea_sample"]
@@ -262,9 +280,11 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
     prox = sc[P_PROX]
     emerge = sc[P_EMERGE]
     lag = sc[P_LAG]
-    sears = sc[P_SEARS] > 0.5
+    sears = sc[P_SEARS] > 0.5  # a Sears filter (alone: on the whole angle; with theo: on the gust part)
+    theo = sc[P_SEARS] > 1.5  # the Theodorsen filter on the motion part
     delay = sc[P_DW_DELAY] > 0.5
-    idl = I_LIFT + (2 * ns if sears else ns)  # first downwash-delay state
+    inertia = sc[P_WAVE_INERTIA] > 0.5
+    idl = I_LIFT + (4 * ns if theo else (2 * ns if sears else ns))  # first downwash-delay state
     dw = sc[P_DOWNWASH]
     px, py, pz = x[IX], x[IY], x[IZ]
     phi, th, psi = x[IPHI], x[ITHETA], x[IPSI]
@@ -276,8 +296,8 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
     (cn[CTX_R00], cn[CTX_R01], cn[CTX_R02], cn[CTX_R10], cn[CTX_R11], cn[CTX_R12], cn[CTX_R20], cn[CTX_R21],
      cn[CTX_R22]) = R00, R01, R02, R10, R11, R12, R20, R21, R22
     cn[CTX_X], cn[CTX_Y], cn[CTX_Z] = px, py, pz
-    for a in range(CTX_U, CTX_R + 1):
-        cn[a] = 0.0
+    for a in range(CTX_U, CTX_R + 1):  # (the velocities move the points only for the wave inertia's rates)
+        cn[a] = x[IU + a - CTX_U] if inertia else 0.0
     cn[CTX_T] = t
     cn[CTX_HALF_DT] = 0.0
     if held:
@@ -296,7 +316,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
                 need = True
                 break
     if need:  # (a call binds ~25 arrays, each reference-counted: skip it when there is nothing to sample)
-        sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx, lines, ln, use_lines)
+        sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx, lines, ln, use_lines, inertia)
 
     X = 0.0
     Y = 0.0
@@ -338,15 +358,26 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
             fr_chord = chord
             fr = froude_ratio(math.sqrt(u2 / (g * chord))) if use_froude else 1.0
         if sears:  # 2-state Sears filter of the effective angle, then the nonlinear strip model at it
-            aq = (math.atan2(vz, abs(vx)) + strip[k, S_INC] + strip[k, S_TAU] * delta
-                  - (eps if strip[k, S_REAR] > 0.5 else 0.0))
+            fa = math.atan2(vz, abs(vx))
+            aq = fa + strip[k, S_INC] + strip[k, S_TAU] * delta - (eps if strip[k, S_REAR] > 0.5 else 0.0)
             vmag = math.sqrt(vx * vx + vz * vz)
             rs = 2.0 * (vmag if vmag > 1.0 else 1.0) * strip[k, S_ICHORD]  # ds/dt [1/s]
             z1 = x[I_LIFT + k]
             z2 = x[I_LIFT + ns + k]
-            xdot[I_LIFT + k] = rs * SEARS_B1 * (aq - z1)
-            xdot[I_LIFT + ns + k] = rs * SEARS_B2 * (aq - z2)
-            clt, cd, ae = strip_coefficients_at(aq + SEARS_A1 * (z1 - aq) + SEARS_A2 * (z2 - aq), h, vx, vz, delta,
+            if theo:  # Sears on the orbital gust's part of the angle, Theodorsen on the rest
+                am = aq - fa + math.atan2(ww + p * ry - q * rx, abs(uu + q * rz - rr * ry))
+                ag = aq - am
+                z3 = x[I_LIFT + 2 * ns + k]
+                z4 = x[I_LIFT + 3 * ns + k]
+                xdot[I_LIFT + 2 * ns + k] = rs * THEO_B1 * (am - z3)
+                xdot[I_LIFT + 3 * ns + k] = rs * THEO_B2 * (am - z4)
+                af = am + THEO_A1 * (z3 - am) + THEO_A2 * (z4 - am)
+            else:
+                ag = aq
+                af = 0.0
+            xdot[I_LIFT + k] = rs * SEARS_B1 * (ag - z1)
+            xdot[I_LIFT + ns + k] = rs * SEARS_B2 * (ag - z2)
+            clt, cd, ae = strip_coefficients_at(af + ag + SEARS_A1 * (z1 - ag) + SEARS_A2 * (z2 - ag), h, vx, vz, delta,
                                                 vent, chord, strip[k, S_A], strip[k, S_CD0], strip[k, S_INDK],
                                                 strip[k, S_BSPAN], clmax, fr, wave_drag, flap_drag, vent_lift, prox,
                                                 emerge, g, strip[k, S_ICHORD], strip[k, S_HB16], iprox, iemerge)
@@ -370,6 +401,12 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
             fsum += strip[k, S_WIDTH] * cl * strip[k, S_IA]
             fw += strip[k, S_WIDTH]
         fx, fz = strip_force(0.5 * rho * chord * strip[k, S_WIDTH], vx, vz, cl, cd)
+        if inertia and h > 0.0:  # added mass x the rate of the body-z orbital velocity along the strip's path
+            bx = R00 * vn + R10 * ve + R20 * vd
+            by = R01 * vn + R11 * ve + R21 * vd
+            an, ae_, ad = sea_buf[k, SB_AN], sea_buf[k, SB_AE], sea_buf[k, SB_AD]
+            wdot = R02 * an + R12 * ae_ + R22 * ad - (p * by - q * bx)
+            fz += smoothstep(h * strip[k, S_ICHORD] * iemerge) * strip[k, S_MA] * wdot
         X += fx
         Z += fz
         M += rz * fx - rx * fz

@@ -1,11 +1,14 @@
 """Index constants of the core's per-craft arrays (re-exported by :mod:`hydrofoil_env.sim.state`).
 
-State ``x`` (NX = 16 + NS, or 16 + 2 NS with the Sears lift filter): eta = [x, y, z, phi, theta, psi]
+State ``x`` (NX = 16 + NS, 16 + 2 NS with the Sears lift filter, 16 + 4 NS with Sears and Theodorsen; + 4 with
+the downwash delay): eta = [x, y, z, phi, theta, psi]
 (NED position [m], Euler angles [rad]), nu = [u, v, w, p, q, r] (body velocities [m/s, rad/s]), the
 four actuator positions [rad] (port flap, starboard flap, single-foil flap, rudder) and the
 unsteady-lift states: NS strip C_L of the first-order lag (inert, xdot = 0, when the lag is off),
 or with ``HydroParams.unsteady_lift="sears"`` the slow lagged angle [rad] of strip k at
 I_LIFT + k and its fast lagged angle [rad] at I_LIFT + NS + k (:mod:`hydrofoil_env.craft.unsteady`);
+or with ``"theodorsen_sears"`` the Sears pair of strip k's gust angle at I_LIFT + k and I_LIFT + NS + k
+and the Theodorsen pair of its motion angle at I_LIFT + 2 NS + k and I_LIFT + 3 NS + k [rad];
 then, with ``HydroParams.downwash_delay``, the 4 states of the downwash delay (``DELAY_A``) [rad].
 
 Command ``u`` (5): the four actuator commands [rad] and the throttle [0, 1].
@@ -76,8 +79,8 @@ N_FIXED_WORK = 7
 def n_state(ns: int, lift_states: int = 1, delay_states: int = 0) -> int:
     """State length for NS strips.
 
-    ``lift_states`` unsteady-lift states per strip (2: the Sears filter), then ``delay_states``
-    downwash-delay states (4 with ``HydroParams.downwash_delay``).
+    ``lift_states`` unsteady-lift states per strip (2: the Sears filter, 4: Sears and Theodorsen), then
+    ``delay_states`` downwash-delay states (4 with ``HydroParams.downwash_delay``).
     """
     return N_FIXED_STATE + lift_states * ns + delay_states
 

@@ -36,8 +36,9 @@ N_H_COLS = 5
 (P_MASS, P_G, P_RHO, P_RHO_AIR, P_CLMAX, P_DOWNWASH, P_FROUDE, P_WAVEDRAG, P_FLAPDRAG, P_VENT_IN,
  P_REWET_H, P_REWET_A, P_VENT_LIFT, P_PROX, P_EMERGE, P_LAG, P_T_DESIGN, P_U_DESIGN, P_T_SLOPE,
  P_T_X, P_T_Z, P_VNOZZLE, P_AIR_AF, P_AIR_AS, P_AIR_CDF, P_AIR_CDS, P_AIR_Z, P_HULL_CF, P_HULL_DAMP,
- P_IXX, P_IYY, P_IZZ, P_IXZ, P_DESIGN_U, P_DESIGN_H, P_SENSOR_LAG, P_SEARS, P_DW_DELAY, P_DW_LENGTH) = range(39)
-N_P = 39
+ P_IXX, P_IYY, P_IZZ, P_IXZ, P_DESIGN_U, P_DESIGN_H, P_SENSOR_LAG, P_SEARS, P_DW_DELAY, P_DW_LENGTH,
+ P_WAVE_INERTIA) = range(40)
+N_P = 40
 # servo columns
 V_TAU, V_RATE, V_LIM = range(3)
 # sensor stations (rows of ``sens``)
@@ -54,8 +55,10 @@ class CraftModel(NamedTuple):
             mirror-pair flag, and the reciprocals 1/chord, 16/span, 1/lift slope.
         strut: (3, 14) struts (see ``T_*``).
         hull: (NH, 5) keel stations: x, keel z, length dx [m], half-beam [m], tan(deadrise).
-        scal: (39,) scalars (see ``P_*``; ``P_SEARS`` = 1 selects the Sears lift filter, 2 NS lift states;
-            ``P_DW_DELAY`` = 1 the downwash transport delay over ``P_DW_LENGTH`` [m], 4 more states).
+        scal: (40,) scalars (see ``P_*``; ``P_SEARS`` = 1 selects the Sears lift filter, 2 NS lift states,
+            2 the Sears gust and Theodorsen motion filters, 4 NS lift states; ``P_DW_DELAY`` = 1 the
+            downwash transport delay over ``P_DW_LENGTH`` [m], 4 more states; ``P_WAVE_INERTIA`` = 1 the
+            wave inertia force, no state).
         servo: (4, 3) servo time constant [s], rate limit [rad/s], position limit [rad].
         sens: (4, 3) sensor stations: bow height sensor, steering station, forward, aft [m].
         mass_matrix: (6, 6) rigid-body + added mass about the CG [kg, kg m, kg m^2].
@@ -251,8 +254,9 @@ def build_model(params: CraftParams) -> CraftModel:
     scal[P_DESIGN_U] = params.design_speed
     scal[P_DESIGN_H] = params.design_depth
     scal[P_SENSOR_LAG] = params.sensors.lag
-    scal[P_SEARS] = 1.0 if hy.lift_model == "sears" else 0.0
+    scal[P_SEARS] = {"sears": 1.0, "theodorsen_sears": 2.0}.get(hy.lift_model, 0.0)
     scal[P_DW_DELAY] = 1.0 if hy.downwash_delay else 0.0
+    scal[P_WAVE_INERTIA] = 1.0 if hy.wave_inertia else 0.0
     rear = strip[:, S_REAR] > 0.5
     if rear.any() and (~rear).any():
         scal[P_DW_LENGTH] = float(strip[~rear, S_X].mean() - strip[rear, S_X].mean())

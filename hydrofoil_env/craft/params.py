@@ -356,10 +356,15 @@ class HydroParams:
             lag if ``lift_lag_chords`` > 0), ``"lag"`` (the first-order lag of C_L, needs
             ``lift_lag_chords`` > 0) or ``"sears"`` (a 2-state rational fit of the Sears function
             filtering each strip's effective angle of attack, :mod:`hydrofoil_env.craft.unsteady`;
-            needs ``lift_lag_chords`` = 0). ``"sears"`` adds NS states to the core state.
+            needs ``lift_lag_chords`` = 0; NS more states) or ``"theodorsen_sears"`` (the Sears fit on
+            the orbital gust's part of the angle, R. T. Jones' Theodorsen fit on the rest: body motion,
+            flap, downwash; needs ``lift_lag_chords`` = 0; 3 NS more states).
         downwash_delay: Delay the front foils' downwash at the rear strips by the transport time
             l / U (4th-order Pade, 4 states per craft, :data:`hydrofoil_env.craft.unsteady.DELAY_A`);
             False = quasi-steady downwash (default).
+        wave_inertia: Add each strip's added mass times the orbital flow's normal acceleration along
+            its path (no state; the strip rows are sampled three times, :mod:`hydrofoil_env.craft.unsteady`);
+            False = none (default).
     """
 
     cl_max: float = 0.9
@@ -376,6 +381,7 @@ class HydroParams:
     lift_lag_chords: float = 0.0
     unsteady_lift: str = "quasi_steady"
     downwash_delay: bool = False
+    wave_inertia: bool = False
 
     def __post_init__(self) -> None:
         check_range("HydroParams.cl_max", self.cl_max, 0.1, 3.0)
@@ -391,17 +397,19 @@ class HydroParams:
         check_choice("HydroParams.unsteady_lift", self.unsteady_lift, UNSTEADY_LIFT_MODELS)
         if not isinstance(self.downwash_delay, bool):
             raise ValueError(f"HydroParams.downwash_delay must be True or False, got {self.downwash_delay!r}")
+        if not isinstance(self.wave_inertia, bool):
+            raise ValueError(f"HydroParams.wave_inertia must be True or False, got {self.wave_inertia!r}")
         if self.unsteady_lift == "lag" and self.lift_lag_chords == 0.0:
             raise ValueError("HydroParams.unsteady_lift='lag' needs HydroParams.lift_lag_chords > 0")
-        if self.unsteady_lift == "sears" and self.lift_lag_chords != 0.0:
-            raise ValueError(f"HydroParams.unsteady_lift='sears' replaces the lag: HydroParams.lift_lag_chords "
-                             f"must be 0, got {self.lift_lag_chords!r}")
+        if self.unsteady_lift in ("sears", "theodorsen_sears") and self.lift_lag_chords != 0.0:
+            raise ValueError(f"HydroParams.unsteady_lift={self.unsteady_lift!r} replaces the lag: "
+                             f"HydroParams.lift_lag_chords must be 0, got {self.lift_lag_chords!r}")
 
     @property
     def lift_model(self) -> str:
-        """The unsteady-lift model in effect: ``"quasi_steady"``, ``"lag"`` or ``"sears"``."""
-        if self.unsteady_lift == "sears":
-            return "sears"
+        """The unsteady-lift model in effect: ``"quasi_steady"``, ``"lag"``, ``"sears"`` or ``"theodorsen_sears"``."""
+        if self.unsteady_lift in ("sears", "theodorsen_sears"):
+            return self.unsteady_lift
         return "lag" if self.lift_lag_chords > 0.0 else "quasi_steady"
 
 

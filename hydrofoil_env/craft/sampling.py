@@ -32,6 +32,7 @@ from .model import (
     T_Y,
     T_ZSAMPLE,
 )
+from .unsteady import WAVE_INERTIA_DELTA
 
 _FAST_ROW_MIN = 8
 """Component count from which the vectorised kernels (and the strip/hull rows) are used."""
@@ -48,9 +49,11 @@ LINE_MIN_POINTS = 3
  CTX_U, CTX_V, CTX_W, CTX_P, CTX_Q, CTX_R, CTX_T, CTX_HALF_DT, CTX_KMAX) = range(21)
 N_CTX = 21
 # Columns of a sample buffer (points, N_SB) (``hold``, ``ln[LN_BUF]``): the sea at a point and its flag
-# (0: not sampled yet, 1: sampled, 2: elevation only, see :func:`hull_row_velocities`).
-SB_ZETA, SB_VN, SB_VE, SB_VD, SB_FLAG = range(5)
-N_SB = 5
+# (0: not sampled yet, 1: sampled, 2: elevation only, see :func:`hull_row_velocities`), then the rate of
+# the NED orbital velocity along the point's path [m/s^2] (strips, with the wave inertia only,
+# :func:`sample_strip_rates`).
+SB_ZETA, SB_VN, SB_VE, SB_VD, SB_FLAG, SB_AN, SB_AE, SB_AD = range(8)
+N_SB = 8
 # Fields of the per-craft row-sampler scratch tuple ``ln`` (:func:`line_scratch`).
 LN_PRE, LN_SCR, LN_BUF, LN_NOW = range(4)
 
@@ -363,7 +366,44 @@ def hull_row_velocities(sea, i, L, lines, ln, c, buf):
 
 
 @njit(cache=True, nogil=True)
-def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx, lines, ln, use_lines):
+def sample_strip_rates(sea, i, strip, lines, ln, c, buf, use_lines):
+    """Rate of the NED orbital velocity along each strip's path into ``buf[:NS, SB_AN:SB_AD + 1]`` [m/s^2].
+
+    Central difference of the sea sampled as :func:`sample_points` samples it (context ``c``: the held
+    midpoint or the current state, with its body velocities), at t +- ``WAVE_INERTIA_DELTA`` and the
+    points moved along their velocity by the same time (:func:`held_point` with dt/2 shifted by the
+    same amount). Rows are sampled by :func:`fill_line` into scratch buffers (their attached struts'
+    rows there are not used).
+    """
+    ns = strip.shape[0]
+    bufs = (np.zeros((buf.shape[0], N_SB)), np.zeros((buf.shape[0], N_SB)))
+    for side in range(2):
+        cs = c.copy()
+        d = WAVE_INERTIA_DELTA if side == 0 else -WAVE_INERTIA_DELTA
+        cs[CTX_T] += d
+        cs[CTX_HALF_DT] += d
+        b = bufs[side]
+        for j in range(ns):
+            if b[j, SB_FLAG] != 0.0:
+                continue
+            if use_lines and lines.line_of[j] >= 0:
+                zeta_only = ns < 0  # False, typed bool (see hull_row_velocities)
+                fill_line(sea, i, lines.line_of[j], lines, ln[LN_PRE], ln[LN_SCR], cs, b, 0.0, zeta_only)
+                continue
+            sx, sy, sz = held_point(cs, strip[j, S_X], strip[j, S_Y], strip[j, S_Z])
+            zeta, vn, ve, vd = sea_sample(sea, i, cs[CTX_T], sx, sy, sz, strip[j, S_X], strip[j, S_Y])
+            b[j, SB_VN] = vn
+            b[j, SB_VE] = ve
+            b[j, SB_VD] = vd
+            b[j, SB_FLAG] = 1.0
+    h = 0.5 / WAVE_INERTIA_DELTA
+    for j in range(ns):
+        for q in range(3):
+            buf[j, SB_AN + q] = (bufs[0][j, SB_VN + q] - bufs[1][j, SB_VN + q]) * h
+
+
+@njit(cache=True, nogil=True)
+def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx, lines, ln, use_lines, rates):
     """Sample the sea of every point this evaluation reads, into ``hold`` (held) or ``ln[LN_BUF]`` (now).
 
     One call per derivative evaluation, before the strip, strut and hull loops, which then only read
@@ -375,6 +415,8 @@ def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx,
     every one if ``full``). Held mode samples a point once per step (flag ``hold[j, SB_FLAG]``) at the
     step midpoint and its :func:`held_point` prediction; otherwise at the current time and point
     ``p + R r``. Points on a row (``use_lines``) are sampled with their row (:func:`fill_line`).
+    ``rates``: also the strips' orbital-velocity rates (:func:`sample_strip_rates`), when the strips
+    are sampled (the context ``ln[LN_NOW]`` must then hold the body velocities).
     """
     buf = hold if held else ln[LN_BUF]
     cn = ln[LN_NOW]
@@ -387,6 +429,8 @@ def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx,
     shifted = False
     dz_att = 0.0
     f_r = ramp_factor(ctx[CTX_T] if held else cn[CTX_T], sea.ramp_on, sea.ramp_s)  # one sample time per call
+    if rates and not calm and buf[0, SB_FLAG] == 0.0:
+        sample_strip_rates(sea, i, strip, lines, ln, ctx if held else cn, buf, use_lines)
     for j in range(ns + nt + hull.shape[0]):
         if buf[j, SB_FLAG] != 0.0:
             continue

@@ -1,4 +1,7 @@
-"""Unsteady circulatory lift of a foil strip: a 2-state rational fit of the Sears function (option ``"sears"``).
+"""Unsteady foil hydrodynamics: Sears and Theodorsen lift filters, the downwash delay, the wave inertia force.
+
+Option ``"sears"``: a 2-state rational fit of the Sears function on the whole angle of attack;
+``"theodorsen_sears"``: the Sears fit on the orbital gust, a Theodorsen fit on the motion.
 
 The strip's circulation responds to its effective angle of attack alpha_qs (the quasi-steady angle
 of :func:`~hydrofoil_env.craft.foils.strip_coefficients`: flow angle from body motion and orbital
@@ -27,15 +30,39 @@ well as heave, pitch, flap and downwash changes. For a travelling gust that is S
 rigid motion the circulatory lift follows Theodorsen's C(k) instead, which is close to Sears at low k
 (k = 0.1: |C| = 0.85, |S| = 0.84, the fit 0.79) but levels off at 0.5 where Sears keeps falling
 (k = 1: |C| = 0.55, |S| = 0.39, the fit 0.42), so motion at high k is under-lifted by up to ~2.4 dB.
-The non-circulatory (added-mass) forces are in the mass matrix, not here.
+The non-circulatory (added-mass) forces of the craft's own motion are in the mass matrix, not here.
+
+Option ``"theodorsen_sears"`` removes that limitation: each strip's quasi-steady angle is split into
+its gust part alpha_g (the change of the flow angle atan2(vz, |vx|) made by the orbital velocity) and
+its motion part alpha_m (everything else: the flow angle of the body's own velocity, incidence, flap,
+downwash). alpha_g goes through the Sears fit above, alpha_m through R. T. Jones' (1940) 2-state
+approximation of Theodorsen's function, C(p) = 1 - 0.165 p / (p + 0.0455) - 0.335 p / (p + 0.3)
+(within 0.2 dB and 1.4 deg of the exact C(k) for k = 0.02-1, ``tests/craft/test_unsteady_lift.py``),
+and alpha_f = alpha_m,f + alpha_g,f: 4 states per strip. The motion input is the quarter-chord flow
+angle (Theodorsen's 3/4-chord pitch-rate term q c / (2 U) and the flap's own lift distribution are
+left out: the strip model has one lift slope and one flap effectiveness).
+
+Wave inertia (``HydroParams.wave_inertia``): the added mass m_a = rho pi c^2 / 4 per unit span of a
+strip (the one in the mass matrix) in the orbital flow's acceleration normal to the strip, seen along
+the strip's path: Z_k = m_a,k dw_n/dt (body z, w_n = the body-z orbital velocity at the quarter-chord
+point), the wave part of the relative-motion added-mass force -d/dt[m_a (w_body - w_n)] whose body
+part is already in the mass matrix. dw_n/dt = R^T a + (w_n's change from the body's rotation), with a
+the rate of the NED orbital velocity along the point's path, sampled by a central difference
+(:func:`~hydrofoil_env.craft.sampling.sample_strip_rates`: the sea at t +- ``WAVE_INERTIA_DELTA`` and
+the point displaced along its velocity by the same time), so it needs no state, holds at any step and
+every sea (components, shaped-noise table, ramp-in) gives it the same way it gives the velocity; its
+response is i sin(omega delta) / delta (``wave_inertia_response``: 0.01 dB low at 1.3 Hz, no phase).
+It scales with the strip's emergence ramp (nothing on a strip out of the water). Cost: the strip rows
+are sampled three times instead of once.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["DELAY_A", "N_DELAY", "SEARS_A1", "SEARS_A2", "SEARS_B1", "SEARS_B2", "UNSTEADY_LIFT_MODELS",
-           "delay_response", "sears_fit_response"]
+__all__ = ["DELAY_A", "LIFT_STATES", "N_DELAY", "SEARS_A1", "SEARS_A2", "SEARS_B1", "SEARS_B2", "THEO_A1", "THEO_A2",
+           "THEO_B1", "THEO_B2", "UNSTEADY_LIFT_MODELS", "WAVE_INERTIA_DELTA", "delay_response",
+           "sears_fit_response", "theodorsen_fit_response", "wave_inertia_response"]
 
 SEARS_A1 = 0.1527
 """Weight of the slow lag state [-]."""
@@ -46,14 +73,40 @@ SEARS_B1 = 0.0094
 SEARS_B2 = 0.2056
 """Pole of the fast state in reduced time [1/semichord]."""
 
-UNSTEADY_LIFT_MODELS = ("quasi_steady", "lag", "sears")
+THEO_A1 = 0.165
+"""Weight of the slow state of R. T. Jones' Theodorsen approximation [-]."""
+THEO_A2 = 0.335
+"""Weight of the fast state of R. T. Jones' Theodorsen approximation [-]."""
+THEO_B1 = 0.0455
+"""Pole of the slow state in reduced time [1/semichord]."""
+THEO_B2 = 0.3
+"""Pole of the fast state in reduced time [1/semichord]."""
+
+UNSTEADY_LIFT_MODELS = ("quasi_steady", "lag", "sears", "theodorsen_sears")
 """Choices of ``HydroParams.unsteady_lift``."""
+LIFT_STATES = {"quasi_steady": 1, "lag": 1, "sears": 2, "theodorsen_sears": 4}
+"""Unsteady-lift states per strip of each model (the quasi-steady model keeps the lag's inert state)."""
+
+WAVE_INERTIA_DELTA = 0.005
+"""Half-interval of the central difference of the orbital velocity along a strip's path [s]."""
 
 
 def sears_fit_response(k: np.ndarray | float) -> np.ndarray:
     """The filter's alpha_f / alpha_qs at reduced frequency k = omega c / (2 U) (time factor exp(i omega t))."""
     p = 1j * np.asarray(k, dtype=float)
     return 1.0 - SEARS_A1 * p / (p + SEARS_B1) - SEARS_A2 * p / (p + SEARS_B2)
+
+
+def theodorsen_fit_response(k: np.ndarray | float) -> np.ndarray:
+    """R. T. Jones' approximation of Theodorsen's C(k) at reduced frequency k (time factor exp(i omega t))."""
+    p = 1j * np.asarray(k, dtype=float)
+    return 1.0 - THEO_A1 * p / (p + THEO_B1) - THEO_A2 * p / (p + THEO_B2)
+
+
+def wave_inertia_response(omega: np.ndarray | float) -> np.ndarray:
+    """The central difference's (dw_n/dt estimate) / w_n at omega [rad/s]; exact: i omega."""
+    w = np.asarray(omega, dtype=float)
+    return 1j * np.sin(w * WAVE_INERTIA_DELTA) / WAVE_INERTIA_DELTA
 
 
 N_DELAY = 4

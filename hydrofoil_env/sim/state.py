@@ -2,7 +2,7 @@
 
 Per craft (row i of the ``(n, ...)`` arrays of a :class:`CoreState`):
 
-``x`` (NX = 16 + NS, 16 + 2 NS with the Sears lift filter) continuous state integrated by RK4:
+``x`` (NX = 16 + NS, more with the unsteady-hydrodynamics options, :func:`layout`) continuous state integrated by RK4:
 
 ====== ======================= ===========================================
 index  name                    unit
@@ -13,8 +13,9 @@ index  name                    unit
 9-11   p, q, r (body)          rad/s
 12-15  actuator positions      rad (port flap, stbd flap, single flap, rudder)
 16-    strip lift states       C_L (inert unless HydroParams.lift_lag_chords > 0), or with
-                               unsteady_lift="sears" 2 NS lagged angles [rad] (craft/layout.py);
-                               then 4 downwash-delay states with HydroParams.downwash_delay
+                               unsteady_lift="sears" 2 NS lagged angles [rad], "theodorsen_sears"
+                               4 NS (craft/layout.py); then 4 downwash-delay states with
+                               HydroParams.downwash_delay
 ====== ======================= ===========================================
 
 ``aux`` (NA = 25 + NS) discrete flags and event counters, updated once per step (see
@@ -100,7 +101,7 @@ class StateLayout(NamedTuple):
 def layout(model: CraftModel) -> StateLayout:
     """Array sizes and the lift-state slice of ``model``."""
     ns = model.strip.shape[0]
-    nl = 2 if model.scal[P_SEARS] > 0.5 else 1
+    nl = (1, 2, 4)[int(model.scal[P_SEARS])]
     nd = N_DELAY if model.scal[P_DW_DELAY] > 0.5 else 0
     return StateLayout(ns, n_state(ns, nl, nd), n_aux(ns), n_diag(ns), slice(I_LIFT, I_LIFT + nl * ns),
                        slice(I_LIFT + nl * ns, I_LIFT + nl * ns + nd))

@@ -146,36 +146,43 @@ def _with_lift(model: CraftModel, state: CoreState, command: np.ndarray, sea) ->
     Sears filter: both lagged angles of each strip are set to its quasi-steady effective angle
     alpha_qs, read from the filter's own derivative dz/dt = r (alpha_qs - z), which is linear in
     the strip's states z: evaluated at z = 0 and z = 1, alpha_qs = zdot(0) / (zdot(0) - zdot(1)).
-    A front strip's alpha_qs depends on no lift state; a rear strip's depends on the front strips'
-    states (downwash), so the rear ones are read in a second pass with the front states set. The
-    filtered angle is then alpha_qs exactly. The downwash delay line, if any, is set at rest at the
-    front foils' downwash (:func:`_set_delay`) once the front lift states are set.
+    With ``"theodorsen_sears"`` the Sears pair is read so at its target (the gust angle) and the
+    Theodorsen pair at its own (the motion angle). A front strip's targets depend on no lift state;
+    a rear strip's depend on the front strips' states (downwash), so the rear ones are read in a
+    second pass with the front states set. The filtered angle is then alpha_qs exactly. The downwash
+    delay line, if any, is set at rest at the front foils' downwash (:func:`_set_delay`) once the
+    front lift states are set.
     """
     ns = model.strip.shape[0]
     u = np.clip(command, _LO, _HI)
     x = state.x.copy()
     x[0, layout(model).delay] = 0.0  # (a delay line with xi_2 = xi_4 = 0 passes the current downwash)
     if model.scal[P_SEARS] > 0.5:
+        n_pairs = (layout(model).lift.stop - I_LIFT) // (2 * ns)  # 1: Sears, 2: Sears (gust) and Theodorsen
         rear = model.strip[:, S_REAR] > 0.5
-        aq = np.zeros(ns)
+        aq = np.zeros((n_pairs, ns))
+
+        def put(xx: np.ndarray, values: np.ndarray) -> None:
+            for g in range(n_pairs):
+                for half in range(2):
+                    xx[0, I_LIFT + (2 * g + half) * ns:I_LIFT + (2 * g + half + 1) * ns] = values[g]
+
         for sel in (~rear, rear):
             if sel is rear:  # front states set: the downwash delay at rest before the rear strips are read
-                x[0, I_LIFT:I_LIFT + ns] = aq
-                x[0, I_LIFT + ns:I_LIFT + 2 * ns] = aq
+                put(x, aq)
                 _set_delay(model, x, state.aux, u, sea)
             xd = []
             for z in (0.0, 1.0):
                 zz = x.copy()
-                zz[0, I_LIFT:I_LIFT + ns] = np.where(sel, z, aq)
-                zz[0, I_LIFT + ns:I_LIFT + 2 * ns] = np.where(sel, z, aq)
-                xd.append(evaluate(model, CoreState(zz, state.aux), u, sea)[0][0, I_LIFT:I_LIFT + ns])
-            aq[sel] = xd[0][sel] / (xd[0][sel] - xd[1][sel])
-        x[0, I_LIFT:I_LIFT + ns] = aq
-        x[0, I_LIFT + ns:I_LIFT + 2 * ns] = aq
-        return CoreState(x, state.aux.copy())
-    _, diag = evaluate(_no_lag(model), CoreState(x, state.aux), u, sea)
-    x[0, I_LIFT:I_LIFT + ns] = diag[0, D_STRIP_H + ns:D_STRIP_H + 2 * ns]
-    _set_delay(model, x, state.aux, u, sea)
+                put(zz, np.where(sel, z, aq))
+                d = evaluate(model, CoreState(zz, state.aux), u, sea)[0][0]
+                xd.append(np.array([d[I_LIFT + 2 * g * ns:I_LIFT + (2 * g + 1) * ns] for g in range(n_pairs)]))
+            aq[:, sel] = xd[0][:, sel] / (xd[0][:, sel] - xd[1][:, sel])
+        put(x, aq)
+    else:
+        _, diag = evaluate(_no_lag(model), CoreState(x, state.aux), u, sea)
+        x[0, I_LIFT:I_LIFT + ns] = diag[0, D_STRIP_H + ns:D_STRIP_H + 2 * ns]
+        _set_delay(model, x, state.aux, u, sea)
     return CoreState(x, state.aux.copy())
 
 

@@ -1,5 +1,7 @@
 """Unsteady lift option ``"sears"``: the flying kernel's gust response against the exact Sears function;
-the downwash transport delay (``downwash_delay``) against exp(-i omega l / U).
+``"theodorsen_sears"``: its motion response against Theodorsen's C(k) and its gust response against Sears;
+the downwash transport delay (``downwash_delay``) against exp(-i omega l / U); the wave inertia force
+(``wave_inertia``) against the added mass times the exact orbital acceleration.
 
 Phase reference: the model samples the sea at each strip's quarter-chord point, so its input is the
 gust there, which leads Sears' mid-chord gust by k/2; the target is S(k) exp(-i k / 2), time factor
@@ -18,11 +20,16 @@ import pytest
 from scipy.special import hankel2, j0, j1
 
 from hydrofoil_env.craft import build_model, ref70
-from hydrofoil_env.craft.layout import D_STRIP_H, I_DELTA, I_LIFT, IQ, IW
-from hydrofoil_env.craft.model import P_DW_LENGTH, S_CHORD, S_FRONT, S_REAR
+from hydrofoil_env.craft.layout import D_STRIP_H, D_TAU_FOIL, I_DELTA, I_LIFT, IQ, IW
+from hydrofoil_env.craft.model import P_DW_LENGTH, S_CHORD, S_FRONT, S_MA, S_REAR
 from hydrofoil_env.craft.params import HydroParams
-from hydrofoil_env.craft.unsteady import delay_response, sears_fit_response
-from hydrofoil_env.sea.core_view import calm_view
+from hydrofoil_env.craft.unsteady import (
+    delay_response,
+    sears_fit_response,
+    theodorsen_fit_response,
+    wave_inertia_response,
+)
+from hydrofoil_env.sea.core_view import MODE_TABLE, SeaView, calm_view
 from hydrofoil_env.sim import CoreState, evaluate, trim
 from hydrofoil_env.sim.state import layout
 from hydrofoil_env.sim.trim import _with_lift, jacobians
@@ -30,10 +37,14 @@ from hydrofoil_env.sim.trim import _with_lift, jacobians
 K = np.geomspace(0.02, 1.0, 40)
 
 
+def theodorsen(k: np.ndarray) -> np.ndarray:
+    """Exact Theodorsen function C(k) = H1(k) / (H1(k) + i H0(k)) (Hankel functions of the second kind)."""
+    return hankel2(1, k) / (hankel2(1, k) + 1j * hankel2(0, k))
+
+
 def sears(k: np.ndarray) -> np.ndarray:
     """Exact Sears function, mid-chord reference: S = [J0(k) - i J1(k)] C(k) + i J1(k), C = Theodorsen."""
-    c = hankel2(1, k) / (hankel2(1, k) + 1j * hankel2(0, k))
-    return (j0(k) - 1j * j1(k)) * c + 1j * j1(k)
+    return (j0(k) - 1j * j1(k)) * theodorsen(k) + 1j * j1(k)
 
 
 def _err(h: np.ndarray, target: np.ndarray) -> tuple[float, float]:
@@ -188,8 +199,17 @@ def test_craft_file_key():
     assert cf.parse_craft(base.replace("downwash_delay = false", "downwash_delay = true")).hydro.downwash_delay
     with pytest.raises(cf.CraftFileError, match=r"\[hydro\] downwash_delay must be true or false, got 1"):
         cf.parse_craft(base.replace("downwash_delay = false", "downwash_delay = 1"))
+    full = dataclasses.replace(ref70(), hydro=HydroParams(unsteady_lift="theodorsen_sears", downwash_delay=True,
+                                                          wave_inertia=True))
+    assert cf.parse_craft(cf.dump_craft(full)) == full
+    assert cf.parse_craft(base.replace("wave_inertia = false", "wave_inertia = true")).hydro.wave_inertia
+    assert not cf.parse_craft(base.replace("wave_inertia = false", "#")).hydro.wave_inertia  # older files
+    with pytest.raises(cf.CraftFileError, match=r"\[hydro\] wave_inertia must be true or false, got 'yes'"):
+        cf.parse_craft(base.replace("wave_inertia = false", 'wave_inertia = "yes"'))
     cases = [('unsteady_lift = "wagner"', "[hydro] unsteady_lift must be one of 'quasi_steady', 'lag', 'sears', "
-                                          "got 'wagner'"),
+                                          "'theodorsen_sears', got 'wagner'"),
+             ('unsteady_lift = "theodorsen_sears"\nlift_lag_chords = 2.0',
+              "[hydro] unsteady_lift = 'theodorsen_sears' replaces the lag: lift_lag_chords must be 0 chords, got 2.0"),
              ('unsteady_lift = "lag"', "[hydro] unsteady_lift = 'lag' needs lift_lag_chords > 0 chords"),
              ('unsteady_lift = "sears"\nlift_lag_chords = 2.0', "[hydro] unsteady_lift = 'sears' replaces the lag: "
                                                                 "lift_lag_chords must be 0 chords, got 2.0")]
@@ -259,3 +279,185 @@ def test_delay_trim_is_unchanged(delayed):
     np.testing.assert_allclose(trl.command, trq.command, atol=1e-9)
     xd, _ = evaluate(lag, trl.state, trl.command, calm_view(1))
     assert np.abs(xd[0, I_LIFT:]).max() < 1e-9
+
+
+# ---- Sears on the gust, Theodorsen on the motion (unsteady_lift="theodorsen_sears") ----------------------------
+
+
+def _hydro_model(**kw):
+    m = build_model(dataclasses.replace(ref70(), hydro=HydroParams(**kw)))
+    return m, trim(m)
+
+
+@pytest.fixture(scope="module")
+def split():
+    return _hydro_model(unsteady_lift="theodorsen_sears")
+
+
+def gust_sea(omega: float, amp: float, t_end: float) -> SeaView:
+    """A uniform vertical gust w = amp sin(omega t) [m/s] (up) at every point (a mode-1 table, no delays)."""
+    dt = 2 * np.pi / omega / 400
+    t = np.arange(int(t_end / dt) + 2) * dt
+    table = np.zeros((1, t.size, 3))
+    table[0, :, 2] = amp * np.sin(omega * t)
+    z, e = np.zeros(1), np.zeros((1, 0))
+    return SeaView(MODE_TABLE, e, e, e, e, e, table, z, dt, z, z, z, z + 1.0, z, z, z)
+
+
+def harmonic_ratio(m, tr, mq, states: slice, channel: int, omega: float, dt: float, settle_s: float,
+                   amp: float = 0.2) -> complex:
+    """Fundamental of ``channel`` (diag) of ``m`` over its quasi-steady twin ``mq`` in the uniform gust.
+
+    RK4 (step about ``dt``, shortened to a whole number per period) on ``states`` only, every other state
+    held at trim; the samples of the last period after ``settle_s`` seconds. Returns the complex ratio
+    (time factor exp(i omega t)).
+    """
+    period = 2 * np.pi / omega
+    n_per = int(np.ceil(period / dt))
+    dt = period / n_per
+    n_steps = int(np.ceil(settle_s / period)) * n_per + n_per
+    sea = gust_sea(omega, amp, n_steps * dt + 1.0)
+    x0 = tr.state.x.copy()
+    xq = x0[:, :layout(mq).n_state].copy()
+
+    def f(t, z):
+        x = x0.copy()
+        x[0, states] = z
+        xd, d = evaluate(m, CoreState(x, tr.state.aux), tr.command, sea, t)
+        return xd[0, states], d[0, channel]
+
+    z = x0[0, states].copy()
+    out, ref, ts = [], [], []
+    for s in range(n_steps):
+        t = s * dt
+        k1, y = f(t, z)
+        if s >= n_steps - n_per:
+            out.append(y)
+            ref.append(evaluate(mq, CoreState(xq, tr.state.aux), tr.command, sea, t)[1][0, channel])
+            ts.append(t)
+        k2, _ = f(t + dt / 2, z + dt / 2 * k1)
+        k3, _ = f(t + dt / 2, z + dt / 2 * k2)
+        k4, _ = f(t + dt, z + dt * k3)
+        z = z + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    e = np.exp(-1j * omega * np.array(ts))
+    return complex(np.sum(np.array(out) * e) / np.sum(np.array(ref) * e))
+
+
+def test_theodorsen_fit_matches_the_exact_function():
+    mag, ph = _err(theodorsen_fit_response(K), theodorsen(K))
+    assert mag < 0.2 and ph < 1.4, (mag, ph)
+
+
+def test_split_motion_response_matches_theodorsen(split):
+    """Small-signal plunge (body w -> strip C_L, the kernel's Jacobians): Theodorsen's C(k), not Sears."""
+    m, tr = split
+    mq = build_model(ref70())
+    ns = m.strip.shape[0]
+    lift = layout(m).lift
+    assert lift == slice(I_LIFT, I_LIFT + 4 * ns)
+    a, _, gx, _ = jacobians(m, tr)
+    _, _, gq, _ = jacobians(mq, trim(mq))
+    for j in np.flatnonzero(m.strip[:, S_FRONT] > 0.5):
+        row = D_STRIP_H + ns + j
+        w = 2 * tr.speed * K / m.strip[j, S_CHORD]
+        h = np.array([gx[row, IW] + gx[row, lift] @ np.linalg.solve(1j * wk * np.eye(4 * ns) - a[lift, lift],
+                                                                    a[lift, IW]) for wk in w]) / gq[row, IW]
+        mag, ph = _err(h, theodorsen(K))
+        assert mag < 1.0 and ph < 5.0, (j, mag, ph)
+        assert _err(h, sears(K))[0] > 2.0  # the motion is not filtered as a gust (2.4 dB apart at k = 1)
+
+
+@pytest.mark.parametrize("k", [0.05, 0.3, 1.0])
+def test_split_gust_response_matches_sears(split, k):
+    """Nonlinear kernel in a uniform harmonic orbital gust (0.2 m/s), RK4 on the lift states: Sears' function."""
+    m, tr = split
+    mq = build_model(ref70())
+    ns = m.strip.shape[0]
+    j = int(np.flatnonzero(m.strip[:, S_FRONT] > 0.5)[ns // 4])
+    c = m.strip[j, S_CHORD]
+    omega = 2 * tr.speed * k / c
+    h = harmonic_ratio(m, tr, mq, layout(m).lift, D_STRIP_H + ns + j, omega, dt=min(0.01, np.pi / omega / 24),
+                       settle_s=500 * c / (2 * tr.speed))
+    mag, ph = _err(np.array([h]), sears(np.array([k])) * np.exp(-0.5j * k))
+    assert mag < 1.0 and ph < 5.0, (k, mag, ph)
+
+
+def test_split_trim_and_steady_state_are_quasi_steady(split):
+    m, tr = split
+    trq = trim(build_model(ref70()))
+    np.testing.assert_allclose(tr.command, trq.command, atol=1e-12)
+    xd, _ = evaluate(m, tr.state, tr.command, calm_view(1))
+    assert np.abs(xd[0, I_LIFT:]).max() < 1e-12
+    x = tr.state.x.copy()  # a steady non-trim state: the filters at rest give the quasi-steady forces
+    x[0, IW] += 0.4
+    x[0, I_DELTA:I_DELTA + 3] += 0.03
+    sea = calm_view(1)
+    st = _with_lift(m, CoreState(x, tr.state.aux), tr.command, sea)
+    xd, d = evaluate(m, st, tr.command, sea)
+    mq = build_model(ref70())
+    xdq, dq = evaluate(mq, CoreState(x[:, :layout(mq).n_state], tr.state.aux), tr.command, sea)
+    assert np.abs(xd[0, layout(m).lift]).max() < 1e-12
+    np.testing.assert_allclose(xd[0, 6:12], xdq[0, 6:12], rtol=1e-12, atol=1e-12)
+
+
+# ---- wave inertia (HydroParams.wave_inertia) --------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def inertia():
+    return _hydro_model(wave_inertia=True)
+
+
+def test_inertia_difference_design():
+    f = np.linspace(0.02, 1.3, 100) * 2 * np.pi
+    mag, ph = _err(wave_inertia_response(f), 1j * f)
+    assert mag < 0.02 and ph < 1e-9
+
+
+@pytest.mark.parametrize("f_hz", [0.1, 0.4, 1.0, 1.3])
+def test_inertia_force_is_added_mass_times_gust_acceleration(inertia, f_hz):
+    """Foil Z force with the option over without, in a uniform gust w = a sin(omega t) (shaped-noise table
+    mode, sampled point by point): 1 + sum(m_a) d(w_n)/dt / Z_qs (w_n = -w at level trim), to 0.05 dB / 0.5 deg."""
+    m, tr = inertia
+    mq = build_model(ref70())
+    omega = 2 * np.pi * f_hz
+    assert layout(m).n_state == layout(mq).n_state  # no state
+    r = harmonic_ratio(m, tr, mq, slice(0, 0), D_TAU_FOIL + 2, omega, 0.01, settle_s=0.0)
+    _, _, gq, _ = jacobians(mq, trim(mq))
+    zq = gq[D_TAU_FOIL + 2, IW]  # Z per unit gust w (up) = Z per body w (down): both are flow from below
+    expected = 1.0 + m.strip[:, S_MA].sum() * -1j * omega / zq
+    mag, ph = _err(np.array([r]), np.array([expected]))
+    assert mag < 0.05 and ph < 0.5, (f_hz, mag, ph)
+
+
+def test_inertia_force_in_a_regular_wave_follows_the_strips(inertia):
+    """A regular bow-quartering wave sampled by rows (the component sea): the force the option adds equals
+    sum(m_a dvd/dt) with dvd/dt the exact rate along each strip's path at the craft's speed (encounter)."""
+    from hydrofoil_env.sea import components_view
+
+    m, tr = inertia
+    mq = build_model(ref70())
+    omega, a, chi = 1.1, 0.5, np.radians(160.0)  # wave travelling towards 160 deg (a bow sea for a craft at 0)
+    k = omega**2 / 9.80665
+    n = 12  # >= 8 equal components: the row sampler (1/12 of the amplitude each, same wave)
+    view = components_view(np.full((1, n), a / n), np.full((1, n), omega), np.full((1, n), k * np.cos(chi)),
+                           np.full((1, n), k * np.sin(chi)), np.full((1, n), 0.3))
+    u = tr.state.x[0, 6]
+    for t in (0.0, 0.37, 1.9):
+        sq = CoreState(tr.state.x[:, :layout(mq).n_state], tr.state.aux)
+        dz = (evaluate(m, tr.state, tr.command, view, t)[1][0, D_TAU_FOIL + 2]
+              - evaluate(mq, sq, tr.command, view, t)[1][0, D_TAU_FOIL + 2])
+        px, py, pz = (tr.state.x[0, j] + m.strip[:, j] for j in range(3))
+        theta = k * np.cos(chi) * px + k * np.sin(chi) * py - omega * t + 0.3
+        rate = k * np.cos(chi) * u - omega  # d theta / dt along a strip moving north at u
+        vd_dot = -a * omega * np.exp(-k * pz) * np.cos(theta) * rate
+        np.testing.assert_allclose(dz, np.sum(m.strip[:, S_MA] * vd_dot), rtol=2e-4)
+
+
+def test_inertia_is_inert_in_calm_water(inertia):
+    from hydrofoil_env.sim import simulate
+
+    m, tr = inertia
+    a = simulate(m, calm_view(1), tr.command, 2.0, 0.025, initial=tr)
+    b = simulate(build_model(ref70()), calm_view(1), tr.command, 2.0, 0.025)
+    np.testing.assert_array_equal(a.x, b.x)
