@@ -347,6 +347,17 @@ def _ramp_row(buf, r, f_r):
 
 
 @njit(cache=True, nogil=True)
+def fill_row(sea, i, L, lines, ln, c, buf):
+    """:func:`fill_line` of row L with the full kinematics and no attached-strut shift.
+
+    One compiled copy, not inlined, for the rare and the optional callers (:func:`hull_row_velocities`,
+    :func:`sample_strip_rates`).
+    """
+    zeta_only = buf.shape[0] < 0  # False, typed bool: a literal would compile a second row sampler
+    fill_line(sea, i, L, lines, ln[LN_PRE], ln[LN_SCR], c, buf, 0.0, zeta_only)
+
+
+@njit(cache=True, nogil=True)
 def hull_row_velocities(sea, i, L, lines, ln, c, buf):
     """Add the orbital velocities to row L of ``buf`` sampled with the elevation only (``buf[., SB_FLAG] == 2``).
 
@@ -355,8 +366,7 @@ def hull_row_velocities(sea, i, L, lines, ln, c, buf):
     contact decision made from it) stays that of the first pass.
     """
     tmp = np.zeros((buf.shape[0], N_SB))
-    zeta_only = buf.shape[0] < 0  # False, typed bool: a literal would compile a second row sampler
-    fill_line(sea, i, L, lines, ln[LN_PRE], ln[LN_SCR], c, tmp, 0.0, zeta_only)
+    fill_row(sea, i, L, lines, ln, c, tmp)
     for a in range(lines.rows[L, 0]):
         r = lines.rows[L, 1 + a]
         buf[r, SB_VN] = tmp[r, SB_VN]
@@ -387,11 +397,10 @@ def sample_strip_rates(sea, i, strip, lines, ln, c, buf, use_lines):
             if b[j, SB_FLAG] != 0.0:
                 continue
             if use_lines and lines.line_of[j] >= 0:
-                zeta_only = ns < 0  # False, typed bool (see hull_row_velocities)
-                fill_line(sea, i, lines.line_of[j], lines, ln[LN_PRE], ln[LN_SCR], cs, b, 0.0, zeta_only)
+                fill_row(sea, i, lines.line_of[j], lines, ln, cs, b)
                 continue
             sx, sy, sz = held_point(cs, strip[j, S_X], strip[j, S_Y], strip[j, S_Z])
-            zeta, vn, ve, vd = sea_sample(sea, i, cs[CTX_T], sx, sy, sz, strip[j, S_X], strip[j, S_Y])
+            zeta, vn, ve, vd = sea_point(sea, i, cs[CTX_T], sx, sy, sz, strip[j, S_X], strip[j, S_Y])
             b[j, SB_VN] = vn
             b[j, SB_VE] = ve
             b[j, SB_VD] = vd
