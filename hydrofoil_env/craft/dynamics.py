@@ -37,7 +37,7 @@ from numba import njit
 
 from ..frames import euler_rates_inline, euler_trig_inline, rzyx_terms_inline
 from .actuators import servo_rate
-from .foils import froude_ratio, smoothstep, strip_coefficients, strip_coefficients_at, strip_force
+from .foils import froude_ratio, smoothstep, strip_coefficients_at, strip_force
 from .hull import station_force
 from .layout import (
     A_STRIP_VENT,
@@ -190,6 +190,7 @@ from .sampling import (  # noqa: F401 - re-exported
     sample_points,
     sea_point,
     sea_sample,
+    sea_sample_compiled,
 )
 from .struts import strut_force
 from .unsteady import (
@@ -377,16 +378,15 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
                 af = 0.0
             xdot[I_LIFT + k] = rs * SEARS_B1 * (ag - z1)
             xdot[I_LIFT + ns + k] = rs * SEARS_B2 * (ag - z2)
-            clt, cd, ae = strip_coefficients_at(af + ag + SEARS_A1 * (z1 - ag) + SEARS_A2 * (z2 - ag), h, vx, vz, delta,
-                                                vent, chord, strip[k, S_A], strip[k, S_CD0], strip[k, S_INDK],
-                                                strip[k, S_BSPAN], clmax, fr, wave_drag, flap_drag, vent_lift, prox,
-                                                emerge, g, strip[k, S_ICHORD], strip[k, S_HB16], iprox, iemerge)
-        else:
-            clt, cd, ae = strip_coefficients(h, vx, vz, delta, vent, chord, strip[k, S_A], strip[k, S_INC],
-                                             strip[k, S_TAU], strip[k, S_CD0], strip[k, S_INDK], strip[k, S_BSPAN],
-                                             eps if strip[k, S_REAR] > 0.5 else 0.0, clmax, fr, wave_drag,
-                                             flap_drag, vent_lift, prox, emerge, g, strip[k, S_ICHORD],
-                                             strip[k, S_HB16], iprox, iemerge)
+            ain = (af + ag if theo else ag) + SEARS_A1 * (z1 - ag) + SEARS_A2 * (z2 - ag)
+        else:  # quasi-steady angle (strip_coefficients' expression)
+            ain = (math.atan2(vz, abs(vx)) + strip[k, S_INC] + strip[k, S_TAU] * delta
+                   - (eps if strip[k, S_REAR] > 0.5 else 0.0))
+        # one call site of the inlined strip model, so its body is compiled once
+        clt, cd, ae = strip_coefficients_at(ain, h, vx, vz, delta, vent, chord, strip[k, S_A], strip[k, S_CD0],
+                                            strip[k, S_INDK], strip[k, S_BSPAN], clmax, fr, wave_drag, flap_drag,
+                                            vent_lift, prox, emerge, g, strip[k, S_ICHORD], strip[k, S_HB16], iprox,
+                                            iemerge)
         if sears:
             cl = clt
         elif lag > 0.0:
@@ -600,7 +600,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         nx = px + R00 * bx + R01 * by + R02 * bz
         ny = py + R10 * bx + R11 * by + R12 * bz
         nz = pz + R20 * bx + R21 * by + R22 * bz
-        zeta, vn, ve, vd = sea_sample(sea, i, t, nx, ny, nz, bx, by)
+        zeta, vn, ve, vd = sea_sample_compiled(sea, i, t, nx, ny, nz, bx, by)
         diag[D_SENS + 9] = -(nz + zeta)
         diag[D_SENS + 10] = uu
 

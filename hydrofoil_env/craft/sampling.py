@@ -74,6 +74,10 @@ def sea_sample(s, i, t, x, y, z, dx_b, dy_b):
     return f_r * zeta, f_r * vn, f_r * ve, f_r * vd
 
 
+sea_sample_compiled = njit(cache=True, nogil=True)(sea_sample.py_func)
+""":func:`sea_sample` compiled once, not inlined (the bow sensor, sampled once per full evaluation)."""
+
+
 @njit(inline="always")
 def _sea_sample_now(s, i, t, x, y, z, dx_b, dy_b):
     """:func:`sea_sample` before the ramp-in factor.
