@@ -291,10 +291,13 @@ def _advance_flat(m, s, ln, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_d
     """:func:`_advance_serial` with the model, sea view and line set passed as plain tuples of their fields.
 
     Numba types a plain tuple of arrays in C but a NamedTuple through Python (~5 us per call for the
-    three), so the Python side passes ``tuple(model)`` etc. and they are rebuilt here.
+    three), so the Python side passes ``tuple(model)`` etc. and they are rebuilt here. The craft loop
+    is written out (not a call of ``_advance_serial``), so the serial path compiles one wrapper, not two.
     """
-    _advance_serial(CraftModel(*m), SeaView(*s), x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record,
-                    held, final, t_fin, fin_xdot, fin_diag, LineSet(*ln), hold_call)
+    model, sea, lines = CraftModel(*m), SeaView(*s), LineSet(*ln)
+    for i in range(x.shape[0]):
+        advance_one(model, sea, i, x[i], u[i], aux[i], t[i], dt, n_steps, zb[i], rec_x[i], rec_aux[i],
+                    rec_diag[i], record, held, final, t_fin[i], fin_xdot[i], fin_diag[i], lines, hold_call)
 
 
 def _run(model, sea, x, u, aux, tt, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, parallel, held=False,
