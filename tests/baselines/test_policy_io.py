@@ -176,3 +176,20 @@ def test_bare_sb3_model_needs_a_control_mode(tmp_path, capsys):
     with pytest.raises(SystemExit):
         cli_eval.main(["--controller", bare, "--sea", "calm", "--duration-s", "5", "--no-progress"])
     assert "--sb3-control is needed" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("folder, algo", [("sac_residual_ss2345", "sac")])
+def test_shipped_off_policy_models_carry_their_settings(folder, algo):
+    """The algorithms-table policies: metadata read without unpickling, then one loader gives policy and env."""
+    import numpy as np
+
+    path = f"agents/policies/{folder}/best_model.zip"
+    info = read_policy_info(path)
+    assert (info.algo, info.source, info.assumed) == (algo, "zip+config.json", ())
+    assert info.env["control"] == "residual" and info.env["physics_dt"] == 0.025 and info.env["n_components"] == 100
+    policy, env_kwargs = load_policy(path)
+    env = gym.make("hydrofoil_env/Seakeeping-v0", sea_state=3, **env_kwargs)
+    obs, _ = env.reset(seed=5)
+    action, _ = policy.predict(obs, deterministic=True)
+    assert env.action_space.contains(np.asarray(action, dtype=np.float32))
+    assert np.isfinite(env.step(action)[1])

@@ -461,3 +461,28 @@ def test_inertia_is_inert_in_calm_water(inertia):
     a = simulate(m, calm_view(1), tr.command, 2.0, 0.025, initial=tr)
     b = simulate(build_model(ref70()), calm_view(1), tr.command, 2.0, 0.025)
     np.testing.assert_array_equal(a.x, b.x)
+
+
+@pytest.mark.parametrize("sampling", ["step", "call"])
+def test_inertia_with_the_sea_held(inertia, sampling):
+    """The held sea (once per step or per call, at the midpoint) carries the strips' rates too: the heave and pitch
+    rate the option adds over 0.05 s match those of the sea sampled at every stage within 3 %."""
+    from hydrofoil_env.sea import components_view
+    from hydrofoil_env.sim.core import advance
+
+    m, tr = inertia
+    mq = build_model(ref70())
+    omega, a, n = 1.3, 0.6, 12
+    k = omega**2 / 9.80665
+    view = components_view(np.full((1, n), a / n), np.full((1, n), omega), np.full((1, n), -k),
+                           np.zeros((1, n)), np.full((1, n), 0.7))
+    sq = CoreState(tr.state.x[:, :layout(mq).n_state], tr.state.aux)
+
+    def added(mode):
+        on = advance(m, tr.state, tr.command, view, 2.0, 0.025, 2, sea_sampling=mode).state.x[0]
+        off = advance(mq, sq, tr.command, view, 2.0, 0.025, 2, sea_sampling=mode).state.x[0]
+        return (on - off)[[IW, IQ]]
+
+    exact, held = added("stage"), added(sampling)
+    assert np.abs(exact).min() > 1e-4  # the option moves the craft
+    np.testing.assert_allclose(held, exact, rtol=0.03)
