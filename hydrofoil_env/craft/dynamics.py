@@ -22,7 +22,7 @@ strip's effective angle (states I_LIFT + k and I_LIFT + NS + k, :mod:`hydrofoil_
 with the strip coefficients evaluated at the filtered angle; or (``"theodorsen_sears"``) that filter on
 the orbital gust's part of the angle and R. T. Jones' Theodorsen filter on the rest (I_LIFT + 2 NS + k,
 I_LIFT + 3 NS + k). With ``HydroParams.wave_inertia`` each strip adds its added mass times the rate of
-its body-z orbital velocity along its path (sampled by central difference, no state). The rear strips'
+its body-z orbital velocity along its path (sampled by forward difference, no state). The rear strips'
 downwash is taken from the front strips' current (lagged or filtered) lift, or with ``HydroParams.downwash_delay``
 from that lift l/U earlier through a (4, 4) Pade delay line (4 states after the lift states,
 :data:`~hydrofoil_env.craft.unsteady.DELAY_A`).

@@ -363,7 +363,7 @@ class HydroParams:
             l / U (4th-order Pade, 4 states per craft, :data:`hydrofoil_env.craft.unsteady.DELAY_A`);
             False = quasi-steady downwash (default).
         wave_inertia: Add each strip's added mass times the orbital flow's normal acceleration along
-            its path (no state; the strip rows are sampled three times, :mod:`hydrofoil_env.craft.unsteady`);
+            its path (no state; the strip rows are sampled twice, :mod:`hydrofoil_env.craft.unsteady`);
             False = none (default).
     """
 

@@ -383,36 +383,33 @@ def hull_row_velocities(sea, i, L, lines, ln, c, buf):
 def sample_strip_rates(sea, i, strip, lines, ln, c, buf, use_lines):
     """Rate of the NED orbital velocity along each strip's path into ``buf[:NS, SB_AN:SB_AD + 1]`` [m/s^2].
 
-    Central difference of the sea sampled as :func:`sample_points` samples it (context ``c``: the held
-    midpoint or the current state, with its body velocities), at t +- ``WAVE_INERTIA_DELTA`` and the
-    points moved along their velocity by the same time (:func:`held_point` with dt/2 shifted by the
-    same amount). Rows are sampled by :func:`fill_line` into scratch buffers (their attached struts'
-    rows there are not used).
+    Forward difference of the sea sampled as :func:`sample_points` samples it (context ``c``: the held
+    midpoint or the current state, with its body velocities): ``buf``'s strip velocities (this call's
+    sample, taken first) and the sea at t + ``WAVE_INERTIA_DELTA`` with the points moved along their
+    velocity by the same time (:func:`held_point` with dt/2 shifted by the same amount). Rows are
+    sampled by :func:`fill_row` into a scratch buffer (their attached struts' rows there are not used).
     """
     ns = strip.shape[0]
-    bufs = (np.zeros((buf.shape[0], N_SB)), np.zeros((buf.shape[0], N_SB)))
-    for side in range(2):
-        cs = c.copy()
-        d = WAVE_INERTIA_DELTA if side == 0 else -WAVE_INERTIA_DELTA
-        cs[CTX_T] += d
-        cs[CTX_HALF_DT] += d
-        b = bufs[side]
-        for j in range(ns):
-            if b[j, SB_FLAG] != 0.0:
-                continue
-            if use_lines and lines.line_of[j] >= 0:
-                fill_row(sea, i, lines.line_of[j], lines, ln, cs, b)
-                continue
-            sx, sy, sz = held_point(cs, strip[j, S_X], strip[j, S_Y], strip[j, S_Z])
-            zeta, vn, ve, vd = sea_point(sea, i, cs[CTX_T], sx, sy, sz, strip[j, S_X], strip[j, S_Y])
-            b[j, SB_VN] = vn
-            b[j, SB_VE] = ve
-            b[j, SB_VD] = vd
-            b[j, SB_FLAG] = 1.0
-    h = 0.5 / WAVE_INERTIA_DELTA
+    b = np.zeros((buf.shape[0], N_SB))
+    cs = c.copy()
+    cs[CTX_T] += WAVE_INERTIA_DELTA
+    cs[CTX_HALF_DT] += WAVE_INERTIA_DELTA
+    for j in range(ns):
+        if b[j, SB_FLAG] != 0.0:
+            continue
+        if use_lines and lines.line_of[j] >= 0:
+            fill_row(sea, i, lines.line_of[j], lines, ln, cs, b)
+            continue
+        sx, sy, sz = held_point(cs, strip[j, S_X], strip[j, S_Y], strip[j, S_Z])
+        zeta, vn, ve, vd = sea_point(sea, i, cs[CTX_T], sx, sy, sz, strip[j, S_X], strip[j, S_Y])
+        b[j, SB_VN] = vn
+        b[j, SB_VE] = ve
+        b[j, SB_VD] = vd
+        b[j, SB_FLAG] = 1.0
+    h = 1.0 / WAVE_INERTIA_DELTA
     for j in range(ns):
         for q in range(3):
-            buf[j, SB_AN + q] = (bufs[0][j, SB_VN + q] - bufs[1][j, SB_VN + q]) * h
+            buf[j, SB_AN + q] = (b[j, SB_VN + q] - buf[j, SB_VN + q]) * h
 
 
 @njit(cache=True, nogil=True)
@@ -442,8 +439,7 @@ def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx,
     shifted = False
     dz_att = 0.0
     f_r = ramp_factor(ctx[CTX_T] if held else cn[CTX_T], sea.ramp_on, sea.ramp_s)  # one sample time per call
-    if rates and not calm and buf[0, SB_FLAG] == 0.0:
-        sample_strip_rates(sea, i, strip, lines, ln, ctx if held else cn, buf, use_lines)
+    rates_now = rates and not calm and buf[0, SB_FLAG] == 0.0  # the strips are sampled in this call
     for j in range(ns + nt + hull.shape[0]):
         if buf[j, SB_FLAG] != 0.0:
             continue
@@ -492,3 +488,5 @@ def sample_points(sea, i, strip, strut, hull, zeta_bound, full, held, hold, ctx,
         buf[j, SB_VE] = ve
         buf[j, SB_VD] = vd
         buf[j, SB_FLAG] = 1.0
+    if rates_now:
+        sample_strip_rates(sea, i, strip, lines, ln, ctx if held else cn, buf, use_lines)

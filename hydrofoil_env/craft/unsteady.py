@@ -47,13 +47,14 @@ strip (the one in the mass matrix) in the orbital flow's acceleration normal to 
 the strip's path: Z_k = m_a,k dw_n/dt (body z, w_n = the body-z orbital velocity at the quarter-chord
 point), the wave part of the relative-motion added-mass force -d/dt[m_a (w_body - w_n)] whose body
 part is already in the mass matrix. dw_n/dt = R^T a + (w_n's change from the body's rotation), with a
-the rate of the NED orbital velocity along the point's path, sampled by a central difference
-(:func:`~hydrofoil_env.craft.sampling.sample_strip_rates`: the sea at t +- ``WAVE_INERTIA_DELTA`` and
-the point displaced along its velocity by the same time), so it needs no state, holds at any step and
-every sea (components, shaped-noise table, ramp-in) gives it the same way it gives the velocity; its
-response is i sin(omega delta) / delta (``wave_inertia_response``: 0.01 dB low at 1.3 Hz, no phase).
+the rate of the NED orbital velocity along the point's path, sampled by a forward difference
+(:func:`~hydrofoil_env.craft.sampling.sample_strip_rates`: the sea at t + ``WAVE_INERTIA_DELTA`` with
+the point displaced along its velocity by the same time, less the sample at t), so it needs no
+state, holds at any step and every sea (components, shaped-noise table, ramp-in) gives it the way it
+gives the velocity; its response is (exp(i omega delta) - 1) / delta (``wave_inertia_response``): the
+rate 1 ms late, 0.47 deg of phase at 1.3 Hz, magnitude exact to 0.0003 dB.
 It scales with the strip's emergence ramp (nothing on a strip out of the water). Cost: the strip rows
-are sampled three times instead of once.
+are sampled twice instead of once.
 """
 
 from __future__ import annotations
@@ -87,8 +88,8 @@ UNSTEADY_LIFT_MODELS = ("quasi_steady", "lag", "sears", "theodorsen_sears")
 LIFT_STATES = {"quasi_steady": 1, "lag": 1, "sears": 2, "theodorsen_sears": 4}
 """Unsteady-lift states per strip of each model (the quasi-steady model keeps the lag's inert state)."""
 
-WAVE_INERTIA_DELTA = 0.005
-"""Half-interval of the central difference of the orbital velocity along a strip's path [s]."""
+WAVE_INERTIA_DELTA = 0.002
+"""Step of the forward difference of the orbital velocity along a strip's path [s]."""
 
 
 def sears_fit_response(k: np.ndarray | float) -> np.ndarray:
@@ -104,9 +105,9 @@ def theodorsen_fit_response(k: np.ndarray | float) -> np.ndarray:
 
 
 def wave_inertia_response(omega: np.ndarray | float) -> np.ndarray:
-    """The central difference's (dw_n/dt estimate) / w_n at omega [rad/s]; exact: i omega."""
+    """The forward difference's (dw_n/dt estimate) / w_n at omega [rad/s]; exact: i omega."""
     w = np.asarray(omega, dtype=float)
-    return 1j * np.sin(w * WAVE_INERTIA_DELTA) / WAVE_INERTIA_DELTA
+    return (np.exp(1j * w * WAVE_INERTIA_DELTA) - 1.0) / WAVE_INERTIA_DELTA
 
 
 N_DELAY = 4

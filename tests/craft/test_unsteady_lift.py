@@ -24,6 +24,7 @@ from hydrofoil_env.craft.layout import D_STRIP_H, D_TAU_FOIL, I_DELTA, I_LIFT, I
 from hydrofoil_env.craft.model import P_DW_LENGTH, S_CHORD, S_FRONT, S_MA, S_REAR
 from hydrofoil_env.craft.params import HydroParams
 from hydrofoil_env.craft.unsteady import (
+    WAVE_INERTIA_DELTA,
     delay_response,
     sears_fit_response,
     theodorsen_fit_response,
@@ -411,7 +412,7 @@ def inertia():
 def test_inertia_difference_design():
     f = np.linspace(0.02, 1.3, 100) * 2 * np.pi
     mag, ph = _err(wave_inertia_response(f), 1j * f)
-    assert mag < 0.02 and ph < 1e-9
+    assert mag < 0.001 and ph < 0.5
 
 
 @pytest.mark.parametrize("f_hz", [0.1, 0.4, 1.0, 1.3])
@@ -443,15 +444,23 @@ def test_inertia_force_in_a_regular_wave_follows_the_strips(inertia):
     view = components_view(np.full((1, n), a / n), np.full((1, n), omega), np.full((1, n), k * np.cos(chi)),
                            np.full((1, n), k * np.sin(chi)), np.full((1, n), 0.3))
     u = tr.state.x[0, 6]
+
+    def vd(t, dx):  # NED vertical orbital velocity at the strips displaced by dx north [m/s]
+        px, py, pz = (tr.state.x[0, j] + m.strip[:, j] + (dx if j == 0 else 0.0) for j in range(3))
+        theta = k * np.cos(chi) * px + k * np.sin(chi) * py - omega * t + 0.3
+        return -a * omega * np.exp(-k * pz) * np.sin(theta), theta, pz
+
     for t in (0.0, 0.37, 1.9):
         sq = CoreState(tr.state.x[:, :layout(mq).n_state], tr.state.aux)
         dz = (evaluate(m, tr.state, tr.command, view, t)[1][0, D_TAU_FOIL + 2]
               - evaluate(mq, sq, tr.command, view, t)[1][0, D_TAU_FOIL + 2])
-        px, py, pz = (tr.state.x[0, j] + m.strip[:, j] for j in range(3))
-        theta = k * np.cos(chi) * px + k * np.sin(chi) * py - omega * t + 0.3
+        v0, theta, pz = vd(t, 0.0)
         rate = k * np.cos(chi) * u - omega  # d theta / dt along a strip moving north at u
         vd_dot = -a * omega * np.exp(-k * pz) * np.cos(theta) * rate
-        np.testing.assert_allclose(dz, np.sum(m.strip[:, S_MA] * vd_dot), rtol=2e-4)
+        scheme = (vd(t + WAVE_INERTIA_DELTA, u * WAVE_INERTIA_DELTA)[0] - v0) / WAVE_INERTIA_DELTA
+        np.testing.assert_allclose(dz, np.sum(m.strip[:, S_MA] * scheme), rtol=1e-6)  # the points moved along u
+        scale = np.sum(m.strip[:, S_MA] * a * omega * np.exp(-k * pz) * abs(rate))
+        assert abs(dz - np.sum(m.strip[:, S_MA] * vd_dot)) < 0.005 * scale  # the exact rate to 0.5 % of its amplitude
 
 
 def test_inertia_is_inert_in_calm_water(inertia):
