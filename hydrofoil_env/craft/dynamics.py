@@ -192,9 +192,9 @@ from .sampling import (  # noqa: F401 - re-exported
     sea_sample,
     sea_sample_compiled,
 )
+from .sensors import accel_reading
 from .struts import strut_force
 from .unsteady import (
-    DELAY_A,
     SEARS_A1,
     SEARS_A2,
     SEARS_B1,
@@ -203,38 +203,11 @@ from .unsteady import (
     THEO_A2,
     THEO_B1,
     THEO_B2,
+    delayed_downwash,
 )
 
 __all__ = ["LineSet", "derivative", "derivative_inline", "hold_context", "held_point", "hull_row_velocities",
            "line_scratch", "point_lines", "sample_points", "sea_point", "sea_sample"]
-
-@njit(cache=True, nogil=True)
-def _accel_reading(r, dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g):
-    """Vertical accelerometer at body offset r: -(specific force)_z - g [m/s^2], + = up."""
-    rx, ry, rz = r[0], r[1], r[2]
-    # velocity of the point in body axes
-    vpx = uu + q * rz - rr * ry
-    vpy = vv + rr * rx - p * rz
-    # a_z = vdot_z + (wdot x r)_z + (w x v_p)_z
-    az = dvz + dp * ry - dq * rx + p * vpy - q * vpx
-    return gbz - az - g
-
-
-@njit(inline="always")
-def _delayed_downwash(x, xdot, i0, eps, uu, length):
-    """The downwash the rear strips see, eps from tau = length / U earlier (Pade (4, 4), ``DELAY_A``).
-
-    Writes the derivatives of the 4 delay states x[i0:i0 + 4] into ``xdot``.
-    """
-    tau = length / (uu if uu > 1.0 else 1.0)
-    it = 1.0 / tau
-    x1, x2, x3, x4 = x[i0], x[i0 + 1], x[i0 + 2], x[i0 + 3]
-    xdot[i0] = x2 * it
-    xdot[i0 + 1] = x3 * it
-    xdot[i0 + 2] = x4 * it
-    xdot[i0 + 3] = (eps - DELAY_A[0] * x1 - DELAY_A[1] * x2 - DELAY_A[2] * x3 - DELAY_A[3] * x4) * it
-    return eps - 2.0 * (DELAY_A[1] * x2 + DELAY_A[3] * x4)
-
 
 def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full, held, hold, ctx, lines, ln,
                 use_lines):
@@ -342,7 +315,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
             eps = dw * fsum / fw if fw > 0.0 else 0.0
             eps_done = True
             if delay:
-                eps = _delayed_downwash(x, xdot, idl, eps, uu, sc[P_DW_LENGTH])
+                eps = delayed_downwash(x, xdot, idl, eps, uu, sc[P_DW_LENGTH])
         rx = strip[k, S_X]
         ry = strip[k, S_Y]
         rz = strip[k, S_Z]
@@ -593,9 +566,9 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         diag[D_SENS + 3] = q
         diag[D_SENS + 4] = rr
         diag[D_SENS + 5] = gbz - dvz - p * vv + q * uu - g
-        diag[D_SENS + 6] = _accel_reading(se[SENS_STEER], dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g)
-        diag[D_SENS + 7] = _accel_reading(se[SENS_FWD], dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g)
-        diag[D_SENS + 8] = _accel_reading(se[SENS_AFT], dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g)
+        diag[D_SENS + 6] = accel_reading(se[SENS_STEER], dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g)
+        diag[D_SENS + 7] = accel_reading(se[SENS_FWD], dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g)
+        diag[D_SENS + 8] = accel_reading(se[SENS_AFT], dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g)
         bx, by, bz = se[SENS_BOW, 0], se[SENS_BOW, 1], se[SENS_BOW, 2]
         nx = px + R00 * bx + R01 * by + R02 * bz
         ny = py + R10 * bx + R11 * by + R12 * bz

@@ -18,13 +18,26 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from ..frames import point_depth
 from .layout import N_SENS, SENSOR_NAMES
 from .model import P_SENSOR_LAG, CraftModel
 from .sensor_noise import sensor_noise
 
-__all__ = ["SENSOR_NAMES", "SensorFilter", "sensor_index", "surface_under_bow_sensor"]
+__all__ = ["SENSOR_NAMES", "SensorFilter", "accel_reading", "sensor_index", "surface_under_bow_sensor"]
+
+
+@njit(cache=True, nogil=True)
+def accel_reading(r, dvx, dvy, dvz, dp, dq, dr, uu, vv, ww, p, q, rr, gbz, g):
+    """Vertical accelerometer at body offset r: -(specific force)_z - g [m/s^2], + = up."""
+    rx, ry, rz = r[0], r[1], r[2]
+    # velocity of the point in body axes
+    vpx = uu + q * rz - rr * ry
+    vpy = vv + rr * rx - p * rz
+    # a_z = vdot_z + (wdot x r)_z + (w x v_p)_z
+    az = dvz + dp * ry - dq * rx + p * vpy - q * vpx
+    return gbz - az - g
 
 
 def surface_under_bow_sensor(model: CraftModel, eta: np.ndarray, bow_height: np.ndarray) -> np.ndarray:

@@ -60,9 +60,10 @@ are sampled twice instead of once.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 __all__ = ["DELAY_A", "LIFT_STATES", "N_DELAY", "SEARS_A1", "SEARS_A2", "SEARS_B1", "SEARS_B2", "THEO_A1", "THEO_A2",
-           "THEO_B1", "THEO_B2", "UNSTEADY_LIFT_MODELS", "WAVE_INERTIA_DELTA", "delay_response",
+           "THEO_B1", "THEO_B2", "UNSTEADY_LIFT_MODELS", "WAVE_INERTIA_DELTA", "delay_response", "delayed_downwash",
            "sears_fit_response", "theodorsen_fit_response", "wave_inertia_response"]
 
 SEARS_A1 = 0.1527
@@ -123,6 +124,22 @@ eps_d = D(-p) / D(p) eps, realised in controllable canonical form in sigma = t /
 ``eps_d = eps - 2 (a1 xi_2 + a3 xi_4)`` (D(-p) - D(p) = -2 (a1 p + a3 p^3)); at rest xi = (eps / a0, 0, 0, 0)
 and eps_d = eps. All-pass (0 dB); phase within 0.8 deg of -omega tau up to omega tau = 4.4 (1 Hz at
 40 kn on REF-70, tau = 0.70 s) and 5 deg up to omega tau = 5.6 (1.26 Hz)."""
+
+
+@njit(inline="always")
+def delayed_downwash(x, xdot, i0, eps, uu, length):
+    """The downwash the rear strips see, eps from tau = length / U earlier (Pade (4, 4), ``DELAY_A``).
+
+    Writes the derivatives of the 4 delay states x[i0:i0 + 4] into ``xdot``.
+    """
+    tau = length / (uu if uu > 1.0 else 1.0)
+    it = 1.0 / tau
+    x1, x2, x3, x4 = x[i0], x[i0 + 1], x[i0 + 2], x[i0 + 3]
+    xdot[i0] = x2 * it
+    xdot[i0 + 1] = x3 * it
+    xdot[i0 + 2] = x4 * it
+    xdot[i0 + 3] = (eps - DELAY_A[0] * x1 - DELAY_A[1] * x2 - DELAY_A[2] * x3 - DELAY_A[3] * x4) * it
+    return eps - 2.0 * (DELAY_A[1] * x2 + DELAY_A[3] * x4)
 
 
 def delay_response(wt: np.ndarray | float) -> np.ndarray:

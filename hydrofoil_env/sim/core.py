@@ -288,11 +288,10 @@ def _advance_serial(model, sea, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, r
 @njit(cache=True, nogil=True)
 def _advance_flat(m, s, ln, x, u, aux, t, dt, n_steps, zb, rec_x, rec_aux, rec_diag, record, held, final, t_fin,
                   fin_xdot, fin_diag, hold_call):
-    """:func:`_advance_serial` with the model, sea view and line set passed as plain tuples of their fields.
+    """:func:`_advance_serial` (its own loop: one wrapper to compile) on plain tuples of the model, sea, lines.
 
     Numba types a plain tuple of arrays in C but a NamedTuple through Python (~5 us per call for the
-    three), so the Python side passes ``tuple(model)`` etc. and they are rebuilt here. The craft loop
-    is written out (not a call of ``_advance_serial``), so the serial path compiles one wrapper, not two.
+    three), so the Python side passes ``tuple(model)`` etc. and they are rebuilt here.
     """
     model, sea, lines = CraftModel(*m), SeaView(*s), LineSet(*ln)
     for i in range(x.shape[0]):

@@ -178,7 +178,7 @@ def test_bare_sb3_model_needs_a_control_mode(tmp_path, capsys):
     assert "--sb3-control is needed" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("folder, algo", [("sac_residual_ss2345", "sac")])
+@pytest.mark.parametrize("folder, algo", [("sac_residual_ss2345", "sac"), ("td3_residual_ss2345", "td3")])
 def test_shipped_off_policy_models_carry_their_settings(folder, algo):
     """The algorithms-table policies: metadata read without unpickling, then one loader gives policy and env."""
     import numpy as np
