@@ -352,7 +352,7 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
             xdot[I_LIFT + k] = rs * SEARS_B1 * (ag - z1)
             xdot[I_LIFT + ns + k] = rs * SEARS_B2 * (ag - z2)
             ain = (af + ag if theo else ag) + SEARS_A1 * (z1 - ag) + SEARS_A2 * (z2 - ag)
-        else:  # quasi-steady angle (strip_coefficients' expression)
+        else:  # the quasi-steady angle
             ain = (math.atan2(vz, abs(vx)) + strip[k, S_INC] + strip[k, S_TAU] * delta
                    - (eps if strip[k, S_REAR] > 0.5 else 0.0))
         # one call site of the inlined strip model, so its body is compiled once

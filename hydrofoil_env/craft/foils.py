@@ -76,18 +76,22 @@ def depth_factor(h, chord, speed2, g, use_froude):
 
 
 @njit(inline="always")
-def strip_coefficients(h, vx, vz, delta, ventilated, chord, a, inc, tau, cd0, indk, bspan, eps,
-                       clmax, froude, wave_drag, flap_drag, vent_lift, prox, emerge, g,
-                       ichord=0.0, hb16=0.0, iprox=0.0, iemerge=0.0):
-    """Lift and drag coefficients of one strip.
+def strip_coefficients_at(ae, h, vx, vz, delta, ventilated, chord, a, cd0, indk, bspan, clmax, froude, wave_drag,
+                          flap_drag, vent_lift, prox, emerge, g, ichord=0.0, hb16=0.0, iprox=0.0, iemerge=0.0):
+    """Lift and drag coefficients of one strip at the effective angle of attack ``ae`` [rad].
+
+    ``ae`` is measured from the zero-lift line: quasi-steady, atan2(vz, |vx|) + incidence + tau delta
+    - downwash; with the unsteady-lift filters the filtered angle (the circulation's angle), so the
+    nonlinear part (depth and Froude factors, ventilation blend, emergence ramp, cl_max cap) acts on
+    the instantaneous lift.
 
     Args:
+        ae: Effective angle of attack [rad].
         h: Submergence of the strip quarter chord under the instantaneous surface [m].
         vx, vz: Strip velocity through the water, body x and z [m/s].
         delta: Flap angle [rad] (+ = trailing edge down).
         ventilated: Hysteresis flag (True = ventilated).
-        chord, a, inc, tau, cd0, indk, bspan: Strip geometry and section data (see model.py).
-        eps: Downwash angle at this strip [rad].
+        chord, a, cd0, indk, bspan: Strip geometry and section data (see model.py).
         froude: Finite-Froude ratio F(Fn_c) of this strip (1 = off), see :func:`froude_ratio`.
         clmax, wave_drag, flap_drag, vent_lift, prox, emerge: HydroParams values.
         g: Gravity [m/s^2].
@@ -95,22 +99,7 @@ def strip_coefficients(h, vx, vz, delta, ventilated, chord, a, inc, tau, cd0, in
             (0 = compute them here); they save divisions in the hot loop.
 
     Returns:
-        (C_L target, C_D, alpha_eff [rad]).
-    """
-    alpha = math.atan2(vz, abs(vx))
-    ae = alpha + inc + tau * delta - eps
-    return strip_coefficients_at(ae, h, vx, vz, delta, ventilated, chord, a, cd0, indk, bspan, clmax, froude,
-                                 wave_drag, flap_drag, vent_lift, prox, emerge, g, ichord, hb16, iprox, iemerge)
-
-
-@njit(inline="always")
-def strip_coefficients_at(ae, h, vx, vz, delta, ventilated, chord, a, cd0, indk, bspan, clmax, froude, wave_drag,
-                          flap_drag, vent_lift, prox, emerge, g, ichord=0.0, hb16=0.0, iprox=0.0, iemerge=0.0):
-    """:func:`strip_coefficients` at a given effective angle of attack ``ae`` [rad] (from the zero-lift line).
-
-    The unsteady-lift option ``"sears"`` passes the filtered angle here (the circulation's angle), so
-    the nonlinear part (depth and Froude factors, ventilation blend, emergence ramp, cl_max cap) acts
-    on the instantaneous lift. Returns (C_L, C_D, ae).
+        (C_L target, C_D, ae).
     """
     if ichord == 0.0:
         ichord = 1.0 / chord

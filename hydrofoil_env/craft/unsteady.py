@@ -4,7 +4,7 @@ Option ``"sears"``: a 2-state rational fit of the Sears function on the whole an
 ``"theodorsen_sears"``: the Sears fit on the orbital gust, a Theodorsen fit on the motion.
 
 The strip's circulation responds to its effective angle of attack alpha_qs (the quasi-steady angle
-of :func:`~hydrofoil_env.craft.foils.strip_coefficients`: flow angle from body motion and orbital
+of :func:`~hydrofoil_env.craft.foils.strip_coefficients_at`: flow angle from body motion and orbital
 velocity, incidence, flap, downwash) through, in reduced time s = 2 U t / c (U = the strip's speed
 through the water, c = chord; s counts semichords travelled),
 
