@@ -5,8 +5,8 @@ MARKED ``cold_compile``: this test compiles the core once in a subprocess with a
 (``sim.core._advance_flat``, one compile serves every sea mode), the shaped-noise filter and its
 discretisation kernels. A second fresh process loads that cache (warm) and a third loads it again;
 all three print hashes of the trim, of the sea views and of the states of the same seeded 100-step
-rollouts (spectral sea and shaped-noise sea, the env's held-sea sampling and the recorded path),
-which must be equal part by part.
+rollouts (spectral sea and shaped-noise sea, the env's held-sea sampling and the recorded path; and
+the spectral one with every unsteady foil term on), which must be equal part by part.
 
 The shaped-noise fit cache is private to the test and empty at the start: the cold process fits
 the filters (after its compiles, in a heap unlike a warm process's) and stores them; the warm
@@ -54,6 +54,17 @@ for sea in ("spectral", "shaped_noise"):
         h += [state.x, state.aux]
     _, (rx, _, rd), _ = advance(model, state, tr.command, view, 2.5, 0.025, 4, record=True, sea_sampling="step")
     print("PART rollout_" + sea, digest(*h, rx, rd))
+    if sea == "spectral":  # the unsteady foil terms (their code is in the same kernels)
+        from dataclasses import replace
+        from hydrofoil_env.craft.params import HydroParams
+        full = build_model(replace(ref70(), hydro=HydroParams(unsteady_lift="theodorsen_sears", downwash_delay=True,
+                                                              wave_inertia=True)))
+        tf = trim(full, speed=20.6)
+        state, h = tf.state, []
+        for k in range(50):
+            state = advance(full, state, tf.command, view, 0.05 * k, 0.025, 2, sea_sampling="call").state
+            h += [state.x]
+        print("PART rollout_terms", digest(*h))
 """
 
 
@@ -62,7 +73,7 @@ def _run(numba_cache: str, fit_cache: str) -> dict[str, str]:
     p = subprocess.run([sys.executable, "-c", _ROLLOUT], env=env, capture_output=True, text=True, timeout=900)
     assert p.returncode == 0, p.stderr[-3000:]
     parts = dict(ln.split()[1:3] for ln in p.stdout.splitlines() if ln.startswith("PART "))
-    assert len(parts) == 5, p.stdout
+    assert len(parts) == 6, p.stdout
     return parts
 
 
