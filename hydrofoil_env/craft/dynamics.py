@@ -322,8 +322,10 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         nz = pz + R20 * rx + R21 * ry + R22 * rz
         zeta, vn, ve, vd = sea_buf[k, SB_ZETA], sea_buf[k, SB_VN], sea_buf[k, SB_VE], sea_buf[k, SB_VD]
         h = nz + zeta
-        vx = uu + q * rz - rr * ry - (R00 * vn + R10 * ve + R20 * vd)
-        vz = ww + p * ry - q * rx - (R02 * vn + R12 * ve + R22 * vd)
+        bx = R00 * vn + R10 * ve + R20 * vd  # body-frame orbital velocity x, z
+        bz = R02 * vn + R12 * ve + R22 * vd
+        vx = uu + q * rz - rr * ry - bx
+        vz = ww + p * ry - q * rx - bz
         chord = strip[k, S_CHORD]
         act = int(strip[k, S_ACT])
         delta = x[I_DELTA + act]
@@ -375,7 +377,6 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
             fw += strip[k, S_WIDTH]
         fx, fz = strip_force(0.5 * rho * chord * strip[k, S_WIDTH], vx, vz, cl, cd)
         if inertia and h > 0.0:  # added mass x the rate of the body-z orbital velocity along the strip's path
-            bx = R00 * vn + R10 * ve + R20 * vd
             by = R01 * vn + R11 * ve + R21 * vd
             an, ae_, ad = sea_buf[k, SB_AN], sea_buf[k, SB_AE], sea_buf[k, SB_AD]
             wdot = R02 * an + R12 * ae_ + R22 * ad - (p * by - q * bx)

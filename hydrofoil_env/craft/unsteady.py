@@ -62,7 +62,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["DELAY_A", "LIFT_STATES", "N_DELAY", "SEARS_A1", "SEARS_A2", "SEARS_B1", "SEARS_B2", "THEO_A1", "THEO_A2",
+__all__ = ["DELAY_A", "N_DELAY", "SEARS_A1", "SEARS_A2", "SEARS_B1", "SEARS_B2", "THEO_A1", "THEO_A2",
            "THEO_B1", "THEO_B2", "UNSTEADY_LIFT_MODELS", "WAVE_INERTIA_DELTA", "delay_response", "delayed_downwash",
            "sears_fit_response", "theodorsen_fit_response", "wave_inertia_response"]
 
@@ -86,8 +86,6 @@ THEO_B2 = 0.3
 
 UNSTEADY_LIFT_MODELS = ("quasi_steady", "lag", "sears", "theodorsen_sears")
 """Choices of ``HydroParams.unsteady_lift``."""
-LIFT_STATES = {"quasi_steady": 1, "lag": 1, "sears": 2, "theodorsen_sears": 4}
-"""Unsteady-lift states per strip of each model (the quasi-steady model keeps the lag's inert state)."""
 
 WAVE_INERTIA_DELTA = 0.002
 """Step of the forward difference of the orbital velocity along a strip's path [s]."""

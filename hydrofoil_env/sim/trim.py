@@ -158,27 +158,21 @@ def _with_lift(model: CraftModel, state: CoreState, command: np.ndarray, sea) ->
     x = state.x.copy()
     x[0, layout(model).delay] = 0.0  # (a delay line with xi_2 = xi_4 = 0 passes the current downwash)
     if model.scal[P_SEARS] > 0.5:
-        n_pairs = (layout(model).lift.stop - I_LIFT) // (2 * ns)  # 1: Sears, 2: Sears (gust) and Theodorsen
+        lift = layout(model).lift  # (pairs, 2, NS): the Sears pair, then (theodorsen_sears) the Theodorsen pair
+        n_pairs = (lift.stop - lift.start) // (2 * ns)
         rear = model.strip[:, S_REAR] > 0.5
         aq = np.zeros((n_pairs, ns))
-
-        def put(xx: np.ndarray, values: np.ndarray) -> None:
-            for g in range(n_pairs):
-                for half in range(2):
-                    xx[0, I_LIFT + (2 * g + half) * ns:I_LIFT + (2 * g + half + 1) * ns] = values[g]
-
         for sel in (~rear, rear):
             if sel is rear:  # front states set: the downwash delay at rest before the rear strips are read
-                put(x, aq)
+                x[0, lift] = np.repeat(aq, 2, axis=0).ravel()
                 _set_delay(model, x, state.aux, u, sea)
             xd = []
             for z in (0.0, 1.0):
                 zz = x.copy()
-                put(zz, np.where(sel, z, aq))
-                d = evaluate(model, CoreState(zz, state.aux), u, sea)[0][0]
-                xd.append(np.array([d[I_LIFT + 2 * g * ns:I_LIFT + (2 * g + 1) * ns] for g in range(n_pairs)]))
+                zz[0, lift] = np.repeat(np.where(sel, z, aq), 2, axis=0).ravel()
+                xd.append(evaluate(model, CoreState(zz, state.aux), u, sea)[0][0, lift].reshape(n_pairs, 2, ns)[:, 0])
             aq[:, sel] = xd[0][:, sel] / (xd[0][:, sel] - xd[1][:, sel])
-        put(x, aq)
+        x[0, lift] = np.repeat(aq, 2, axis=0).ravel()
     else:
         _, diag = evaluate(_no_lag(model), CoreState(x, state.aux), u, sea)
         x[0, I_LIFT:I_LIFT + ns] = diag[0, D_STRIP_H + ns:D_STRIP_H + 2 * ns]

@@ -54,6 +54,18 @@ def _err(h: np.ndarray, target: np.ndarray) -> tuple[float, float]:
             float(np.abs(np.degrees(np.angle(h / target))).max()))
 
 
+def _hydro_model(**kw):
+    m = build_model(dataclasses.replace(ref70(), hydro=HydroParams(**kw)))
+    return m, trim(m)
+
+
+def _assert_trim_at_rest(m, tr, trq, states: slice, atol: float = 1e-12) -> None:
+    """Trim of ``m`` has the quasi-steady trim's commands and its option states ``states`` at rest."""
+    np.testing.assert_allclose(tr.command, trq.command, atol=atol)
+    xd, _ = evaluate(m, tr.state, tr.command, calm_view(1))
+    assert np.abs(xd[0, states]).max() < atol
+
+
 @pytest.fixture(scope="module")
 def craft():
     m = build_model(dataclasses.replace(ref70(), hydro=HydroParams(unsteady_lift="sears")))
@@ -165,10 +177,8 @@ def test_steady_angle_gives_the_quasi_steady_lift(craft):
 
 def test_trim_is_unchanged(craft):
     m, tr, _, trq = craft
-    np.testing.assert_allclose(tr.command, trq.command, atol=1e-12)
+    _assert_trim_at_rest(m, tr, trq, layout(m).lift)
     assert tr.pitch == trq.pitch and tr.residual < 1e-12
-    xd, _ = evaluate(m, tr.state, tr.command, calm_view(1))
-    assert np.abs(xd[0, layout(m).lift]).max() < 1e-12
     tp = trim(m, solve="pitch")
     tpq = trim(build_model(ref70()), solve="pitch")
     assert abs(tp.pitch - tpq.pitch) < 1e-12
@@ -267,27 +277,12 @@ def test_kernel_downwash_delay_matches_transport_time(delayed):
 def test_delay_trim_is_unchanged(delayed):
     m, tr = delayed
     trq = trim(build_model(ref70()))
-    np.testing.assert_allclose(tr.command, trq.command, atol=1e-12)
-    xd, _ = evaluate(m, tr.state, tr.command, calm_view(1))
-    assert np.abs(xd[0, layout(m).delay]).max() < 1e-12
-    both = build_model(dataclasses.replace(ref70(), hydro=HydroParams(downwash_delay=True, unsteady_lift="sears")))
-    trb = trim(both)
-    np.testing.assert_allclose(trb.command, trq.command, atol=1e-12)
-    xd, _ = evaluate(both, trb.state, trb.command, calm_view(1))
-    assert np.abs(xd[0, I_LIFT:]).max() < 1e-12
-    lag = build_model(dataclasses.replace(ref70(), hydro=HydroParams(downwash_delay=True, lift_lag_chords=2.0)))
-    trl = trim(lag)
-    np.testing.assert_allclose(trl.command, trq.command, atol=1e-9)
-    xd, _ = evaluate(lag, trl.state, trl.command, calm_view(1))
-    assert np.abs(xd[0, I_LIFT:]).max() < 1e-9
+    _assert_trim_at_rest(m, tr, trq, layout(m).delay)
+    _assert_trim_at_rest(*_hydro_model(downwash_delay=True, unsteady_lift="sears"), trq, slice(I_LIFT, None))
+    _assert_trim_at_rest(*_hydro_model(downwash_delay=True, lift_lag_chords=2.0), trq, slice(I_LIFT, None), 1e-9)
 
 
 # ---- Sears on the gust, Theodorsen on the motion (unsteady_lift="theodorsen_sears") ----------------------------
-
-
-def _hydro_model(**kw):
-    m = build_model(dataclasses.replace(ref70(), hydro=HydroParams(**kw)))
-    return m, trim(m)
 
 
 @pytest.fixture(scope="module")
@@ -385,10 +380,7 @@ def test_split_gust_response_matches_sears(split, k):
 
 def test_split_trim_and_steady_state_are_quasi_steady(split):
     m, tr = split
-    trq = trim(build_model(ref70()))
-    np.testing.assert_allclose(tr.command, trq.command, atol=1e-12)
-    xd, _ = evaluate(m, tr.state, tr.command, calm_view(1))
-    assert np.abs(xd[0, I_LIFT:]).max() < 1e-12
+    _assert_trim_at_rest(m, tr, trim(build_model(ref70())), slice(I_LIFT, None))
     x = tr.state.x.copy()  # a steady non-trim state: the filters at rest give the quasi-steady forces
     x[0, IW] += 0.4
     x[0, I_DELTA:I_DELTA + 3] += 0.03
