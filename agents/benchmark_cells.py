@@ -15,6 +15,7 @@ from baselines.sweep import CellFailure, SweepInterrupted
 from hydrofoil_env.cli.options import DEFAULT_WARMUP_S, check_env_range, craft_file_sha256, resolve_craft_arg
 from hydrofoil_env.cli.options import warmup_s as resolve_warmup
 from hydrofoil_env.craft.craft_file import SHIPPED
+from hydrofoil_env.craft.params import hydro_record, ref70
 from hydrofoil_env.sea.core_view import SEA_RAMP_S
 from hydrofoil_env.sea.spectra import SPECTRA
 from hydrofoil_env.sim.core import PHYSICS_DT, SEA_SAMPLINGS
@@ -34,8 +35,12 @@ RUN_END_KEYS = ("broaches", "hull_contacts", "terminated", "terminated_at_s", "t
 
 
 EVAL_DEFAULTS: dict[str, Any] = {"dt": PHYSICS_DT, "control_dt": 0.05, "n_components": 200, "sea_sampling": "step",
-                                  "sea_ramp_s": SEA_RAMP_S}
-"""The evaluator's simulation settings, used when no model (or a model without metadata) sets them."""
+                                  "sea_ramp_s": SEA_RAMP_S, "hydro": None}
+"""The evaluator's simulation settings, used when no model (or a model without metadata) sets them.
+
+``hydro`` None is the craft's own foil-model options; :func:`make_cells` writes every cell's options
+out in full (:func:`~hydrofoil_env.craft.params.hydro_record`), so a cell and its cache key say the
+physics flown, and every controller of a grid flies the model's."""
 
 
 def model_settings(model_path: str, control: str | None = None) -> dict[str, Any]:
@@ -43,7 +48,7 @@ def model_settings(model_path: str, control: str | None = None) -> dict[str, Any
 
     Returns:
         ``sb3_control``, ``residual_scale``, ``acs_tuning`` (the model's cells) and ``dt``,
-        ``control_dt``, ``n_components``, ``sea_sampling`` (every cell; missing ones are the
+        ``control_dt``, ``n_components``, ``sea_sampling``, ``hydro`` (every cell; missing ones are the
         evaluator's defaults), plus ``policy_info`` (the :class:`~baselines.policy_io.PolicyInfo`).
 
     Raises:
@@ -125,6 +130,8 @@ def make_cells(*, model: str | None, sea_states: Iterable[int | str], headings: 
     given = {"dt": dt, "n_components": n_components, "sea_sampling": sea_sampling,
              "sea_ramp_s": None if sea_ramp_s is None else float(sea_ramp_s)}
     fly.update({k: v for k, v in given.items() if v is not None})
+    if fly["hydro"] is None:  # the craft's own options, written out
+        fly["hydro"] = hydro_record((resolve_craft_arg(craft) or ref70()).hydro)
     steps = fly["control_dt"] / fly["dt"]
     if abs(steps - round(steps)) > 1e-9 or round(steps) < 1:
         raise ValueError(f"--dt {fly['dt']:g} s must divide the controller period {fly['control_dt']:g} s")
@@ -133,7 +140,7 @@ def make_cells(*, model: str | None, sea_states: Iterable[int | str], headings: 
 
         flown = {"control": settings["sb3_control"], "residual_scale": settings["residual_scale"],
                  "physics_dt": fly["dt"], "agent_hz": 1.0 / fly["control_dt"], "n_components": fly["n_components"],
-                 "sea_sampling": fly["sea_sampling"], "acs_tuning": settings["acs_tuning"]}
+                 "sea_sampling": fly["sea_sampling"], "acs_tuning": settings["acs_tuning"], "hydro": fly["hydro"]}
         if craft_cell:
             flown["craft"] = craft_cell["craft"]
         warn_mismatch(info, flown, where="evaluator")

@@ -50,11 +50,13 @@ import numpy as np
 
 from hydrofoil_env.cli.interrupt import exit_code, signal_name, sigterm_raises
 from hydrofoil_env.cli.options import (
+    HYDRO_HELP,
     HelpFormatter,
     add_craft_arg,
     check_env_range,
     craft_file_error,
     craft_record,
+    parse_hydro_arg,
     range_text,
     resolve_craft_arg,
     warmup_help,
@@ -64,7 +66,7 @@ from hydrofoil_env.cli.paths import check_output_dir, check_output_file, usage_e
 from hydrofoil_env.constants import DEG, FOOT, KNOT
 from hydrofoil_env.control.acs import TUNINGS
 from hydrofoil_env.craft.craft_file import CraftFileError
-from hydrofoil_env.craft.params import CraftParams
+from hydrofoil_env.craft.params import CraftParams, hydro_record, ref70, with_hydro
 from hydrofoil_env.sea.core_view import SEA_RAMP_S
 from hydrofoil_env.sea.sea_states import sea_state_names
 from hydrofoil_env.sea.spectra import SPECTRA
@@ -133,6 +135,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--sea-sampling", default=None, choices=list(SEA_SAMPLINGS),
                    help="sea sampled every RK4 stage, step, or once per controller call (default: a model's, "
                         "else step)")
+    p.add_argument("--hydro", nargs="+", default=None, metavar="KEY=VALUE", help=HYDRO_HELP)
     p.add_argument("--json", default=None, help="write {\"runs\": [...]} here (parent folders are created)")
     p.add_argument("--plots", default=None, help="write time-history and spectrum PNGs (Figs 2-7) into this folder")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -141,8 +144,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 EVAL_DEFAULTS: dict[str, Any] = {"acs_tuning": "default", "sb3_control": None, "residual_scale": 0.25,
-                                 "dt": PHYSICS_DT, "control_dt_s": 0.05, "n_components": 200, "sea_sampling": "step"}
-"""Defaults of the options a model's metadata can set (``sb3_control``: none, a model needs one)."""
+                                 "dt": PHYSICS_DT, "control_dt_s": 0.05, "n_components": 200, "sea_sampling": "step",
+                                 "hydro": None}
+"""Defaults of the options a model's metadata can set (``sb3_control``: none, a model needs one; ``hydro``: the
+craft's own foil-model options)."""
 
 
 def resolve_model_settings(args: argparse.Namespace) -> Any:
@@ -183,6 +188,8 @@ def _flown(args: argparse.Namespace) -> dict[str, Any]:
              "sea_sampling": args.sea_sampling, "acs_tuning": args.acs_tuning}
     if getattr(args, "craft", None) is not None:
         flown["craft"] = args.craft
+    craft = getattr(args, "craft_params", None) or resolve_craft_arg(getattr(args, "craft", None)) or ref70()
+    flown["hydro"] = hydro_record(with_hydro(craft, args.hydro).hydro)
     return flown
 
 
@@ -203,6 +210,8 @@ def _validate(args: argparse.Namespace) -> None:
         raise ValueError(f"--controller must be acs, none or the path of a saved SB3 model, got {args.controller!r}")
     if getattr(args, "craft", None) is not None:
         args.craft_params = resolve_craft_arg(args.craft)
+    if not isinstance(getattr(args, "hydro", None), dict):
+        args.hydro = parse_hydro_arg(getattr(args, "hydro", None))
     resolve_model_settings(args)
     if not 1 <= args.n_components <= 5000:
         raise ValueError(f"--n-components must be an integer in [1, 5000], got {args.n_components}")
@@ -252,6 +261,8 @@ def _grid(args: argparse.Namespace) -> list[dict[str, Any]]:
         )
         if getattr(args, "craft", None) is not None:  # only when asked: the default cells are unchanged
             kw["craft"] = getattr(args, "craft_params", None) or resolve_craft_arg(args.craft)
+        if o["hydro"] is not None:
+            kw["hydro"] = o["hydro"]
         if args.sea == "regular":
             kw.update(wave_height=args.wave_height_ft * FOOT, wave_length=args.wave_length_ft * FOOT)
         out.append(kw)

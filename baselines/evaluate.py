@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -42,8 +42,8 @@ from hydrofoil_env.analysis.metrics import msi_pct, peak_frequency_hz, rms
 from hydrofoil_env.constants import DEG, FOOT, KNOT, G
 from hydrofoil_env.control.acs import TUNINGS, AcsParams
 from hydrofoil_env.control.design import acs_for_craft, designed_gains
-from hydrofoil_env.craft.model import P_MASS, CraftModel, build_model
-from hydrofoil_env.craft.params import CraftParams, ref70
+from hydrofoil_env.craft.model import P_MASS, CraftModel, build_model, foil_terms
+from hydrofoil_env.craft.params import CraftParams, hydro_record, ref70, with_hydro
 from hydrofoil_env.craft.sensors import sensor_index, surface_under_bow_sensor
 from hydrofoil_env.sea.core_view import SEA_RAMP_S
 from hydrofoil_env.sea.factory import GENERATORS, make_sea, make_spectrum_from_selectors
@@ -190,7 +190,8 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
              turn_start: float = 10.0, warmup: float = 10.0, craft: CraftParams | CraftModel | None = None,
              n_components: int = 200, sensor_noise_seed: bool = True, sb3_control: str = "direct",
              residual_scale: float = 0.25, acs: AcsParams | None = None,
-             sea_sampling: str = "step", sea_ramp_s: float = SEA_RAMP_S) -> EvalResult:
+             sea_sampling: str = "step", sea_ramp_s: float = SEA_RAMP_S,
+             hydro: Mapping[str, Any] | None = None) -> EvalResult:
     """Fly one controller through one sea and measure it (all arguments SI).
 
     Args:
@@ -227,11 +228,15 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
         sea_ramp_s: The sea grows from calm to full over this many seconds from t = 0
             (:data:`~hydrofoil_env.sea.core_view.SEA_RAMP_S`, as the env's episodes; 0 = the full sea
             from the start, the craft at calm-water trim).
+        hydro: Foil-model options replaced on ``craft``'s (:class:`~hydrofoil_env.craft.params.HydroParams`
+            fields, e.g. ``{"wave_inertia": False}``; not with a built CraftModel). The run records
+            the foil model flown as ``foil_terms`` (:func:`~hydrofoil_env.craft.model.foil_terms`).
 
     A saved model is checked against its metadata first (:mod:`baselines.policy_io`; nothing is
     unpickled before): a file that is not a model is a ``ValueError``, and settings here that differ
     from the ones it was trained with (control, residual scale, ``dt``, ``control_dt``,
-    ``n_components``, ``sea_sampling``, ACS tuning) give a ``PolicyEnvMismatchWarning`` listing them.
+    ``n_components``, ``sea_sampling``, ACS tuning, foil-model options) give a
+    ``PolicyEnvMismatchWarning`` listing them.
 
     Returns:
         The :class:`EvalResult`.
@@ -270,7 +275,13 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
     if controller not in CONTROLLERS and not (os.path.exists(controller) or os.path.exists(controller + ".zip")):
         raise ValueError(f"controller must be one of {', '.join(CONTROLLERS)} or the path of a saved SB3 model, "
                          f"got {controller!r} (no such file)")
-    model = craft if isinstance(craft, CraftModel) else build_model(ref70() if craft is None else craft)
+    if isinstance(craft, CraftModel):
+        if hydro is not None:
+            raise ValueError("hydro: give the foil-model options with a CraftParams craft, not a built CraftModel")
+        model, params = craft, None
+    else:
+        params = with_hydro(ref70() if craft is None else craft, hydro)
+        model = build_model(params)
     tr = trim(model, speed=speed)
     ss = np.random.SeedSequence(int(seed))
     sea_rng, noise_rng = (np.random.default_rng(s) for s in ss.spawn(2))
@@ -299,7 +310,8 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
 
         warn_mismatch(info, {"control": sb3_control, "residual_scale": residual_scale, "physics_dt": dt,
                              "agent_hz": 1.0 / control_dt, "n_components": n_components,
-                             "sea_sampling": sea_sampling, "acs_tuning": acs_tuning}, where="evaluator")
+                             "sea_sampling": sea_sampling, "acs_tuning": acs_tuning,
+                             **({} if params is None else {"hydro": hydro_record(params.hydro)})}, where="evaluator")
     holder: dict[str, Any] = {"state": None}
 
     def command(t: float, measured: np.ndarray, core) -> np.ndarray:
@@ -341,6 +353,7 @@ def evaluate(controller: str = "acs", *, sea: str = "shaped_noise", spectrum: st
         "n_components": n_components if sea == "spectral" else None,
         "sea_sampling": sea_sampling,
         "sea_ramp_s": float(sea_ramp_s),
+        "foil_terms": foil_terms(model),
     }
     if turn_rate is not None:
         k1 = int(round(turn_start / dt))

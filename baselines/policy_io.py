@@ -2,16 +2,21 @@
 
 Metadata (format :data:`POLICY_FORMAT`) is a JSON object::
 
-    {"format": 1, "framework": "sb3", "algo": "ppo",
+    {"format": 2, "framework": "sb3", "algo": "ppo",
      "env": {"control": "residual", "residual_scale": 0.25, "physics_dt": 0.025, "agent_hz": 20.0,
              "n_components": 100, "sea_sampling": "call", "acs_tuning": "default", "sensor_noise": false,
-             "craft": "ref70"},
+             "craft": "ref70", "hydro": {"cl_max": 0.9, ..., "downwash_delay": true, "wave_inertia": true}},
      "observation": {"layout_version": 1, "n_obs": 16, "names": [...]},
      "action": {"n": 4, "names": [...]}}
 
 A policy trained on a craft file has ``"craft"`` set to the file's absolute path, and the
 metadata adds ``"craft_file": {"path": ..., "name": ..., "sha256": ...}`` (the SHA-256 of the
 file's bytes when the model was trained; ``config.json``'s ``"craft"`` keeps the file's text).
+``"hydro"`` records every foil-model option it was trained with
+(:func:`hydrofoil_env.craft.params.hydro_record`), so a later change of the defaults does not change
+the physics a saved model is flown in. Format 1 (before ``"hydro"``) was written while the downwash
+delay and the wave inertia were off by default: such a model reads as :data:`HYDRO_BEFORE_FORMAT_2`
+(a fact of its version, not a guess, so no warning), as do pre-metadata ``config.json`` files.
 
 ``hydrofoil-train`` writes it twice: as the ``.zip`` member :data:`POLICY_MEMBER` of every model it
 saves (``checkpoint.zip``, ``best_model.zip``, ``final_model.zip``) and under ``"policy"`` in the
@@ -73,6 +78,7 @@ from typing import Any
 
 __all__ = [
     "FLY_KEYS",
+    "HYDRO_BEFORE_FORMAT_2",
     "LEGACY_FALLBACK",
     "POLICY_FORMAT",
     "POLICY_MEMBER",
@@ -90,19 +96,22 @@ __all__ = [
     "warn_mismatch",
 ]
 
-POLICY_FORMAT = 1
-"""Version of the metadata layout written by :func:`make_metadata`."""
+POLICY_FORMAT = 2
+"""Version of the metadata layout written by :func:`make_metadata` (2: the env block records ``hydro``)."""
 
 POLICY_MEMBER = "hydrofoil_policy.json"
 """Name of the metadata member inside an SB3 ``.zip`` (SB3's loader ignores members it does not know)."""
 
 FLY_KEYS = ("control", "residual_scale", "physics_dt", "agent_hz", "n_components", "sea_sampling", "acs_tuning",
-            "sensor_noise", "craft")
+            "sensor_noise", "craft", "hydro")
 """Env settings a policy must be flown with (keyword arguments of ``hydrofoil_env.envs.mdp.make_config``)."""
+
+HYDRO_BEFORE_FORMAT_2: dict[str, Any] = {"downwash_delay": False, "wave_inertia": False}
+"""The foil-model options of every model saved before metadata format 2 (the defaults of their time)."""
 
 LEGACY_FALLBACK: dict[str, Any] = {"residual_scale": 0.25, "physics_dt": 0.01, "agent_hz": 20.0, "n_components": 200,
                                    "sea_sampling": "step", "acs_tuning": "default", "sensor_noise": False,
-                                   "craft": "ref70"}
+                                   "craft": "ref70", "hydro": HYDRO_BEFORE_FORMAT_2}
 """Settings of a pre-metadata ``config.json`` that it does not record: the env defaults at commit e364452."""
 
 ALGOS = ("ppo", "sac", "td3", "a2c", "ddpg")
@@ -156,7 +165,8 @@ class PolicyInfo:
     def evaluate_kwargs(self) -> dict[str, Any]:
         """The same settings as keyword arguments of :func:`baselines.evaluate.evaluate` (known ones only)."""
         names = {"control": "sb3_control", "residual_scale": "residual_scale", "physics_dt": "dt",
-                 "n_components": "n_components", "sea_sampling": "sea_sampling", "acs_tuning": "acs_tuning"}
+                 "n_components": "n_components", "sea_sampling": "sea_sampling", "acs_tuning": "acs_tuning",
+                 "hydro": "hydro"}
         out = {names[k]: v for k, v in self.env.items() if k in names}
         if "agent_hz" in self.env:
             out["control_dt"] = 1.0 / float(self.env["agent_hz"])
@@ -263,10 +273,13 @@ def _check_env(env: Any, where: str) -> dict[str, Any]:
     if unknown:
         raise PolicyFileError(f"{where}: unknown env settings {unknown} (known: {', '.join(FLY_KEYS)})")
     try:
-        make_config(**env)
+        cfg = make_config(**env)
     except (ValueError, TypeError) as exc:
         raise PolicyFileError(f"{where}: the env refuses its settings ({exc})") from None
-    return dict(env)
+    env = dict(env)
+    if "hydro" in env:  # every option, as the env reads it
+        env["hydro"] = cfg.hydro
+    return env
 
 
 def _check_metadata(meta: Any, where: str) -> dict[str, Any]:
@@ -292,7 +305,12 @@ def _check_metadata(meta: Any, where: str) -> dict[str, Any]:
     if obs.get("n_obs") != N_OBS or act.get("n") != len(ACTION_NAMES):
         raise PolicyFileError(f"{where}: the model has {obs.get('n_obs')!r} observations and {act.get('n')!r} "
                               f"actions; the env has {N_OBS} and {len(ACTION_NAMES)}")
-    env = _check_env(meta.get("env"), where)
+    env = meta.get("env")
+    if fmt == 1 and isinstance(env, dict) and "hydro" not in env:
+        env = {**env, "hydro": HYDRO_BEFORE_FORMAT_2}
+    if fmt >= 2 and isinstance(env, dict) and "hydro" not in env:
+        raise PolicyFileError(f"{where}: format-{fmt} metadata must record the env's 'hydro' options")
+    env = _check_env(env, where)
     if "control" not in env:
         raise PolicyFileError(f"{where}: the env settings must include 'control'")
     return {**meta, "env": env}
@@ -344,6 +362,8 @@ def _differ(a: Mapping[str, Any], b: Mapping[str, Any]) -> list[str]:
 
 
 def _same(x: Any, y: Any) -> bool:
+    if isinstance(x, Mapping) and isinstance(y, Mapping):
+        return set(x) == set(y) and all(_same(x[k], y[k]) for k in x)
     if isinstance(x, (int, float)) and isinstance(y, (int, float)) and not isinstance(x, bool) \
             and not isinstance(y, bool):
         return math.isclose(float(x), float(y), rel_tol=1e-9, abs_tol=1e-12)
@@ -441,7 +461,7 @@ def read_policy_info(path: str | os.PathLike, *, warn: bool = True) -> PolicyInf
         if "control" not in cfg_env:
             raise PolicyFileError(f"{cfg_path} does not say how the model acts: it has no 'control'")
         assumed = tuple(k for k in FLY_KEYS if k not in cfg_env and k in LEGACY_FALLBACK)
-        env = {**cfg_env, **{k: LEGACY_FALLBACK[k] for k in assumed}}
+        env = _check_env({**cfg_env, **{k: LEGACY_FALLBACK[k] for k in assumed}}, cfg_path)
         source = "legacy config.json"
         legacy_note = (f"{cfg_path} predates saved-policy metadata: it does not record "
                        + ", ".join(f"{k} (assumed {LEGACY_FALLBACK[k]!r})" for k in assumed)
@@ -511,8 +531,18 @@ def env_differences(expected: Mapping[str, Any], actual: Mapping[str, Any],
 
     A key in ``assumed`` (taken from :data:`LEGACY_FALLBACK`) reads ``"key: model X (assumed), env Y"``.
     """
-    return [f"{k}: model {expected[k]!r}{' (assumed)' if k in assumed else ''}, env {actual[k]!r}" for k in FLY_KEYS
-            if k in expected and k in actual and not _same(expected[k], actual[k])]
+    out = []
+    for k in FLY_KEYS:
+        if k not in expected or k not in actual or _same(expected[k], actual[k]):
+            continue
+        note = " (assumed)" if k in assumed else ""
+        if k == "hydro" and isinstance(expected[k], Mapping) and isinstance(actual[k], Mapping):
+            out += [f"hydro.{o}: model {expected[k].get(o)!r}{note}, env {actual[k].get(o)!r}"
+                    for o in sorted(set(expected[k]) | set(actual[k]))
+                    if not _same(expected[k].get(o), actual[k].get(o))]
+        else:
+            out.append(f"{k}: model {expected[k]!r}{note}, env {actual[k]!r}")
+    return out
 
 
 def warn_mismatch(info: PolicyInfo, actual: Mapping[str, Any], *, where: str = "env") -> list[str]:

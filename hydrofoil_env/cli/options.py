@@ -14,6 +14,8 @@
   name or a ``.toml`` craft file, :mod:`hydrofoil_env.craft.craft_file`), :func:`craft_file_error`
   exits 2 with one line for a bad file, and :func:`craft_record` / :func:`craft_file_sha256` give
   what a run records (``craft``, ``craft_name``; the file's SHA-256).
+* ``--hydro KEY=VALUE ...``: :func:`parse_hydro_arg` turns foil-model options
+  (:class:`~hydrofoil_env.craft.params.HydroParams` fields) into the ``hydro`` mapping, validated.
 """
 
 from __future__ import annotations
@@ -25,13 +27,14 @@ from pathlib import Path
 from typing import NoReturn
 
 from ..craft.craft_file import SHIPPED, CraftFileError, resolve_craft
-from ..craft.params import CraftParams
+from ..craft.params import CraftParams, HydroParams, hydro_record, ref70, with_hydro
 from ..envs.config import _LIMITS, SPEED_KN_RANGE
 from ..validation import check_range
 
-__all__ = ["CRAFT_HELP", "DEFAULT_WARMUP_S", "ENV_LIMITS", "HEADING_DEG_RANGE", "SPEED_KN_RANGE", "WARMUP_FRACTION",
-           "HelpFormatter", "add_craft_arg", "check_env_range", "craft_file_error", "craft_file_sha256",
-           "craft_record", "range_text", "resolve_craft_arg", "warmup_help", "warmup_s"]
+__all__ = ["CRAFT_HELP", "DEFAULT_WARMUP_S", "ENV_LIMITS", "HEADING_DEG_RANGE", "HYDRO_HELP", "SPEED_KN_RANGE",
+           "WARMUP_FRACTION", "HelpFormatter", "add_craft_arg", "check_env_range", "craft_file_error",
+           "craft_file_sha256", "craft_record", "parse_hydro_arg", "range_text", "resolve_craft_arg", "warmup_help",
+           "warmup_s"]
 
 ENV_LIMITS: dict[str, tuple[float, float, str]] = dict(_LIMITS)
 """The env's per-episode ranges (``key: (low, high, unit)``): ``speed_kn``, ``heading_deg``, ``hs_m``,
@@ -155,3 +158,44 @@ def craft_record(value: str, params: CraftParams) -> dict[str, str]:
     from ..control.design import is_ref70
 
     return {"craft": value, "craft_name": params.name, "acs_design": "ref70" if is_ref70(params) else "designed"}
+
+
+HYDRO_HELP = ("foil-model options replaced, as KEY=VALUE (HydroParams fields, SI; true/false for switches), e.g. "
+              "--hydro downwash_delay=false wave_inertia=false for the quasi-steady downwash without wave inertia "
+              "(default: the craft's own; a saved model's are its training env's)")
+"""Help text of ``--hydro``."""
+
+
+def parse_hydro_arg(values: list[str] | None, *, flag: str = "--hydro") -> dict[str, object] | None:
+    """The ``hydro`` mapping of ``--hydro KEY=VALUE ...`` (None for None), validated on REF-70.
+
+    A value is read as the field's type: ``true`` / ``false`` for a switch, a number for a float,
+    the text for a string.
+
+    Raises:
+        ValueError: naming ``flag`` and the key: not ``KEY=VALUE``, an unknown option, a bad value.
+    """
+    if values is None:
+        return None
+    defaults = HydroParams()
+    out: dict[str, object] = {}
+    for item in values:
+        key, sep, text = str(item).partition("=")
+        if not sep or not key:
+            raise ValueError(f"{flag} takes KEY=VALUE items, got {item!r}")
+        if key not in hydro_record(defaults):
+            with_hydro(ref70(), {key: text}, what=flag)  # raises, listing the known options
+        kind = type(getattr(defaults, key))
+        if kind is bool:
+            if text.lower() not in ("true", "false"):
+                raise ValueError(f"{flag} {key} must be true or false, got {text!r}")
+            out[key] = text.lower() == "true"
+        elif kind is float:
+            try:
+                out[key] = float(text)
+            except ValueError:
+                raise ValueError(f"{flag} {key} must be a number, got {text!r}") from None
+        else:
+            out[key] = text
+    with_hydro(ref70(), out, what=flag)
+    return out

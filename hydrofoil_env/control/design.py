@@ -280,10 +280,11 @@ def design_acs(model: CraftModel | object, *, tuning: str = "default", speed: fl
        stations (read from the craft by ``acs_params``), the complementary filter (omega_c,
        zeta_c: a sea/sensor choice) and the ride-height bias. ``theta_c`` is the trim pitch.
 
-    The design uses the craft's quasi-steady lift (:func:`quasi_steady_lift`): the unsteady-lift
-    options (``HydroParams.lift_lag_chords``, ``unsteady_lift``, ``downwash_delay``) are modelling choices with the
-    same trim and steady control power, while a linearisation through their states would read the
-    instantaneous flap power only (0 with the lag, 0.39 of it with the Sears filter).
+    The design uses the craft's quasi-steady lift (:func:`quasi_steady_lift`): the unsteady-hydrodynamics
+    options (``HydroParams.lift_lag_chords``, ``unsteady_lift``, ``downwash_delay``, ``wave_inertia``)
+    are modelling choices with the same trim and steady control power, while a linearisation
+    through their states would read the instantaneous flap power only (0 with the lag, 0.39 of it
+    with the Sears filter).
 
     For REF-70 the result equals ``acs_params(ref70)`` but for the rounding of
     ``FLAP_POWER_REF70`` and :data:`CONTROL_POWER_REF70` (ratios within 1e-4 of 1).
@@ -344,8 +345,8 @@ def is_ref70(craft: object) -> bool:
 
     Sensor noise and lag are not part of the comparison: they are the quality of the instruments,
     not the craft the gains were tuned for (so ``sensor_noise=True`` flies REF-70's gains); nor are
-    the unsteady-lift options (``HydroParams.lift_lag_chords``, ``unsteady_lift``): a modelling
-    choice for the same craft, with the same trim.
+    the unsteady-hydrodynamics options (``HydroParams.lift_lag_chords``, ``unsteady_lift``,
+    ``downwash_delay``, ``wave_inertia``): a modelling choice for the same craft, with the same trim.
     """
     from ..craft.params import ref70
 
@@ -365,10 +366,15 @@ def is_ref70(craft: object) -> bool:
                 return False
         return True
     if isinstance(craft, CraftParams):
-        craft = replace(craft, sensors=replace(craft.sensors, **dict.fromkeys(_SENSOR_QUALITY, 0.0)),
-                        hydro=replace(craft.hydro, lift_lag_chords=0.0, unsteady_lift="quasi_steady",
-                                      downwash_delay=False))
-    return craft == ref70()
+        return _without_options(craft) == _without_options(ref70())
+    return False
+
+
+def _without_options(craft: CraftParams) -> CraftParams:
+    """``craft`` with noise-free sensors and every unsteady-hydrodynamics option off (compared by is_ref70)."""
+    return replace(craft, sensors=replace(craft.sensors, **dict.fromkeys(_SENSOR_QUALITY, 0.0)),
+                   hydro=replace(craft.hydro, lift_lag_chords=0.0, unsteady_lift="quasi_steady",
+                                 downwash_delay=False, wave_inertia=False))
 
 
 def acs_for_craft(model: CraftModel, *, tuning: str = "default",

@@ -212,9 +212,9 @@ _HYDRO = (
             "theodorsen_sears: Sears on the gust, Theodorsen on the motion, both lift_lag_chords = 0; "
             "lag: lift_lag_chords > 0)", UNSTEADY_LIFT_MODELS, optional=True),
     _Key("downwash_delay", "downwash_delay", "bool", "", "transport delay l/U of the downwash at the rear foil "
-         "(4th-order Pade; optional key)", optional=True),
+         "(4th-order Pade; optional key, default true)", optional=True),
     _Key("wave_inertia", "wave_inertia", "bool", "", "added mass x orbital acceleration at each strip "
-         "(optional key)", optional=True),
+         "(optional key, default true)", optional=True),
 )
 
 _AIR = (

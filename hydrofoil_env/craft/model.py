@@ -19,7 +19,7 @@ import numpy as np
 from ..constants import NU_SEAWATER, RHO_AIR, RHO_SEAWATER, G
 from .params import CraftParams
 
-__all__ = ["CraftModel", "build_model", "helmbold", "profile_cd0"]
+__all__ = ["CraftModel", "build_model", "foil_terms", "helmbold", "profile_cd0"]
 
 # strip columns
 S_X, S_Y, S_Z, S_CHORD, S_WIDTH, S_FOIL, S_ACT, S_A, S_INC, S_TAU = range(10)
@@ -268,3 +268,14 @@ def build_model(params: CraftParams) -> CraftModel:
                      + [se.height_noise, se.speed_noise], dtype=float)
     return CraftModel(strip, strut, hull, scal, servo, sens, mass_matrix, minv,
                       strip[:, S_FOIL].copy(), noise)
+
+
+def foil_terms(model: CraftModel) -> str:
+    """The foil model a built craft flies, as a label: the lift model, then ``+downwash_delay``, ``+wave_inertia``.
+
+    E.g. ``"quasi_steady+downwash_delay+wave_inertia"`` (the default) or ``"quasi_steady"``.
+    """
+    sc = model.scal
+    lift = {1.0: "sears", 2.0: "theodorsen_sears"}.get(float(sc[P_SEARS]),
+                                                       "lag" if sc[P_LAG] > 0.0 else "quasi_steady")
+    return lift + ("+downwash_delay" if sc[P_DW_DELAY] else "") + ("+wave_inertia" if sc[P_WAVE_INERTIA] else "")

@@ -21,7 +21,9 @@ an engineering estimate, not a sourced value, and is marked "(estimate)" below.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass, field, fields, replace
+from typing import Any
 
 from ..constants import DEG, KNOT, LONG_TON
 from ..validation import check_choice, check_positive, check_range
@@ -38,8 +40,10 @@ __all__ = [
     "SensorParams",
     "ServoParams",
     "StrutParams",
+    "hydro_record",
     "ref70",
     "ref70_canard",
+    "with_hydro",
 ]
 
 
@@ -360,11 +364,16 @@ class HydroParams:
             the orbital gust's part of the angle, R. T. Jones' Theodorsen fit on the rest: body motion,
             flap, downwash; needs ``lift_lag_chords`` = 0; 3 NS more states).
         downwash_delay: Delay the front foils' downwash at the rear strips by the transport time
-            l / U (4th-order Pade, 4 states per craft, :data:`hydrofoil_env.craft.unsteady.DELAY_A`);
-            False = quasi-steady downwash (default).
+            l / U (4th-order Pade, 4 states per craft, :data:`hydrofoil_env.craft.unsteady.DELAY_A`;
+            default); False = quasi-steady downwash (the default before metadata format 2).
         wave_inertia: Add each strip's added mass times the orbital flow's normal acceleration along
-            its path (no state; the strip rows are sampled twice, :mod:`hydrofoil_env.craft.unsteady`);
-            False = none (default).
+            its path (no state; the strip rows are sampled twice, :mod:`hydrofoil_env.craft.unsteady`;
+            default); False = none (the default before metadata format 2).
+
+    The defaults are the physically complete set but for the unsteady circulatory lift, which
+    stays quasi-steady: with it the paper's ACS (designed, as the paper's, on quasi-steady foils)
+    ends 5 of the paper case's 6 flights (``benchmarks/fidelity_terms.py``; README, "Unsteady foil
+    terms").
     """
 
     cl_max: float = 0.9
@@ -380,8 +389,8 @@ class HydroParams:
     emergence_depth: float = 0.1
     lift_lag_chords: float = 0.0
     unsteady_lift: str = "quasi_steady"
-    downwash_delay: bool = False
-    wave_inertia: bool = False
+    downwash_delay: bool = True
+    wave_inertia: bool = True
 
     def __post_init__(self) -> None:
         check_range("HydroParams.cl_max", self.cl_max, 0.1, 3.0)
@@ -395,10 +404,9 @@ class HydroParams:
         check_range("HydroParams.emergence_depth", self.emergence_depth, 1e-3, 1.0)
         check_range("HydroParams.lift_lag_chords", self.lift_lag_chords, 0.0, 20.0)
         check_choice("HydroParams.unsteady_lift", self.unsteady_lift, UNSTEADY_LIFT_MODELS)
-        if not isinstance(self.downwash_delay, bool):
-            raise ValueError(f"HydroParams.downwash_delay must be True or False, got {self.downwash_delay!r}")
-        if not isinstance(self.wave_inertia, bool):
-            raise ValueError(f"HydroParams.wave_inertia must be True or False, got {self.wave_inertia!r}")
+        for name in ("froude_factor", "wave_drag", "downwash_delay", "wave_inertia"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"HydroParams.{name} must be True or False, got {getattr(self, name)!r}")
         if self.unsteady_lift == "lag" and self.lift_lag_chords == 0.0:
             raise ValueError("HydroParams.unsteady_lift='lag' needs HydroParams.lift_lag_chords > 0")
         if self.unsteady_lift in ("sears", "theodorsen_sears") and self.lift_lag_chords != 0.0:
@@ -493,6 +501,34 @@ _L = 22.7
 _B = 6.55
 _FOIL_Z = 6.2  # CG 4.3 m above calm water + 1.9 m submergence (physics.md 1.4)
 _KEEL_Z = 2.0
+
+
+def hydro_record(hydro: HydroParams) -> dict[str, Any]:
+    """Every option of ``hydro`` by name (SI; bools, floats and strings: JSON as it is)."""
+    return {f.name: getattr(hydro, f.name) for f in fields(HydroParams)}
+
+
+def with_hydro(params: CraftParams, hydro: Mapping[str, Any] | None, *, what: str = "hydro") -> CraftParams:
+    """``params`` with the :class:`HydroParams` options in ``hydro`` replaced (None or empty: as it is).
+
+    Raises:
+        ValueError: naming ``what`` and the key, for an unknown option or a value HydroParams refuses.
+    """
+    if hydro is None:
+        return params
+    if not isinstance(hydro, Mapping):
+        raise ValueError(f"{what} must be a mapping of HydroParams options (e.g. {{'wave_inertia': False}}), "
+                         f"got {hydro!r}")
+    known = [f.name for f in fields(HydroParams)]
+    unknown = sorted(str(k) for k in hydro if k not in known)
+    if unknown:
+        raise ValueError(f"{what}: unknown HydroParams options {unknown} (known: {', '.join(known)})")
+    if not hydro:
+        return params
+    try:
+        return replace(params, hydro=replace(params.hydro, **dict(hydro)))
+    except (ValueError, TypeError) as exc:
+        raise ValueError(f"{what}: {exc}") from None
 
 
 def ref70(**overrides: object) -> CraftParams:

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from ..constants import DEG, deg_to_rad, ft_to_m, kn_to_mps
-from ..craft.params import CraftParams
+from ..craft.params import CraftParams, hydro_record, ref70, ref70_canard, with_hydro
 from ..sea.core_view import SEA_RAMP_S
 from ..sea.factory import GENERATORS, make_spectrum_from_selectors
 from ..sea.spectra import SPECTRA, WaveSpectrum
@@ -26,6 +26,9 @@ env is made, :func:`hydrofoil_env.craft.craft_file.load_craft`) or a
 its sensor noise is the env's, as for the named ones (none, or :data:`SENSOR_NOISE_RMS` with
 ``sensor_noise=True``), and its sensor lag must be 0.
 """
+
+CRAFT_FACTORIES = {"ref70": ref70, "ref70_canard": ref70_canard}
+"""The parameters of each name of :data:`CRAFTS`."""
 
 ENV_COMPONENTS = 100
 """Default components of the env's spectral sea (the analysis tools and ``hydrofoil-eval`` use 200).
@@ -149,6 +152,18 @@ class EnvConfig:
     acs_tuning: str
     sea_sampling: str
     sea_ramp_s: float
+    hydro_overrides: dict  # HydroParams options replaced on the craft's own (the ``hydro`` argument)
+
+    @property
+    def craft_params(self) -> CraftParams:
+        """The craft flown: its parameters with :attr:`hydro_overrides` applied (sensors as the craft's own)."""
+        base = self.craft if isinstance(self.craft, CraftParams) else CRAFT_FACTORIES[self.craft]()
+        return with_hydro(base, self.hydro_overrides)
+
+    @property
+    def hydro(self) -> dict[str, Any]:
+        """Every foil-model option in effect (:func:`~hydrofoil_env.craft.params.hydro_record`)."""
+        return hydro_record(self.craft_params.hydro)
 
     @property
     def dt(self) -> float:
@@ -164,7 +179,8 @@ def make_config(*, sea: str = "spectral", spectrum: str = "neumann", sea_state: 
                 craft: str | os.PathLike | CraftParams = "ref70",
                 reward_weights: RewardWeights | dict | None = None, residual_scale: float = 0.25,
                 n_components: int = ENV_COMPONENTS, acs_tuning: str = "default",
-                sea_sampling: str = ENV_SEA_SAMPLING, sea_ramp_s: float = SEA_RAMP_S) -> EnvConfig:
+                sea_sampling: str = ENV_SEA_SAMPLING, sea_ramp_s: float = SEA_RAMP_S,
+                hydro: dict | None = None) -> EnvConfig:
     """Validate the environment keyword arguments (units in the names); see ``HydrofoilEnv``.
 
     Raises:
@@ -174,6 +190,9 @@ def make_config(*, sea: str = "spectral", spectrum: str = "neumann", sea_state: 
     check_choice("spectrum", spectrum, SPECTRA)
     check_choice("control", control, ("direct", "residual"))
     craft = _check_craft(craft)
+    base = craft if isinstance(craft, CraftParams) else CRAFT_FACTORIES[craft]()
+    with_hydro(base, hydro)  # validates, naming hydro
+    hydro = dict(hydro or {})
     if not isinstance(sensor_noise, (bool, np.bool_)):
         raise ValueError(f"sensor_noise must be True or False, got {sensor_noise!r}")
     agent_hz = check_range("agent_hz", agent_hz, 0.1, 1000.0, unit="Hz")
@@ -209,7 +228,7 @@ def make_config(*, sea: str = "spectral", spectrum: str = "neumann", sea_state: 
                      physics_dt=physics_dt, n_substeps=n_sub, max_episode_steps=max_episode_steps,
                      sensor_noise=bool(sensor_noise), craft=craft, reward_weights=make_weights(reward_weights),
                      residual_scale=residual_scale, n_components=n_components, acs_tuning=acs_tuning,
-                     sea_sampling=sea_sampling, sea_ramp_s=sea_ramp_s)
+                     sea_sampling=sea_sampling, sea_ramp_s=sea_ramp_s, hydro_overrides=hydro)
 
 
 def _check_craft(craft: object) -> str | CraftParams:

@@ -151,6 +151,7 @@ class HydrofoilEnv(gym.Env):
     | ``sea_ramp_s``        | float          | 5.0        | sea ramped in from calm over this time [s], 0-600 |
     | ``sensor_noise``      | bool           | False      | seeded sensor noise (``SENSOR_NOISE_RMS``)     |
     | ``craft``             | str, path      | "ref70"    | "ref70", "ref70_canard", .toml file, CraftParams |
+    | ``hydro``             | dict           | None       | foil-model options replaced (``HydroParams``)  |
     | ``reward_weights``    | dict           | None       | overrides of ``RewardWeights`` fields          |
     | ``n_components``      | int            | 100        | spectral sea: components per realisation       |
     | ``max_episode_steps`` | int or None    | None       | unwrapped env's own truncation (make: 1000)    |
@@ -182,6 +183,12 @@ class HydrofoilEnv(gym.Env):
     naming the key, its unit and range. The craft flies with its own geometry, mass, servos and
     sensor stations; its sensor noise is the env's (``sensor_noise``), its sensor lag must be 0, and
     it must trim foilborne at 40 kn and at every ``speed_kn`` asked for.
+
+    ``hydro`` replaces options of the craft's foil model (:class:`~hydrofoil_env.craft.params.HydroParams`),
+    e.g. ``hydro={"downwash_delay": False, "wave_inertia": False}`` flies the quasi-steady
+    downwash without wave inertia that the policies shipped before these terms became the default
+    were trained in (their metadata says so: :func:`baselines.load_policy` returns the kwarg).
+    ``env.unwrapped.config.hydro`` lists every option in effect.
 
     Reset options (``env.reset(seed=..., options={...})``) set or randomise the conditions of that
     episode: ``sea_state``, ``hs_m``, ``wind_speed_kn``, ``heading_deg``, ``speed_kn``,

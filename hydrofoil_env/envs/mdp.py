@@ -41,7 +41,6 @@ from ..craft.layout import (
     SENSOR_NAMES,
 )
 from ..craft.model import P_MASS, P_SENSOR_LAG, CraftModel, build_model
-from ..craft.params import CraftParams, SensorParams, ref70, ref70_canard
 from ..craft.sensor_noise import draw_noise_keys, sensor_noise
 from ..sea.factory import make_sea
 from ..sim.core import advance_final, evaluate
@@ -107,11 +106,10 @@ __all__ = [
 
 
 def _craft_params(cfg: EnvConfig):
-    if isinstance(cfg.craft, CraftParams):  # a craft file or parameters: its stations, the env's noise
-        noise = SENSOR_NOISE_RMS if cfg.sensor_noise else dict.fromkeys(SENSOR_NOISE_RMS, 0.0)
-        return replace(cfg.craft, sensors=replace(cfg.craft.sensors, **noise))
-    sens = SensorParams(**SENSOR_NOISE_RMS) if cfg.sensor_noise else SensorParams()
-    return (ref70 if cfg.craft == "ref70" else ref70_canard)(sensors=sens)
+    """The craft of ``cfg`` (its ``hydro`` options applied): its own sensor stations, the env's sensor noise."""
+    params = cfg.craft_params
+    noise = SENSOR_NOISE_RMS if cfg.sensor_noise else dict.fromkeys(SENSOR_NOISE_RMS, 0.0)
+    return replace(params, sensors=replace(params.sensors, **noise))
 
 
 class Batch:

@@ -94,6 +94,26 @@ def test_model_cell_is_the_evaluator_run(model_path):
     assert direct["rms_accel_steering_mps2"] != got["rms_accel_steering_mps2"]
 
 
+def test_every_controller_of_a_grid_flies_the_models_foil_model(model_path, tmp_path):
+    """The ACS beside a model flies the model's physics: a format-1 model's (no downwash delay, no wave inertia)."""
+    import zipfile
+
+    from baselines.policy_io import HYDRO_BEFORE_FORMAT_2, POLICY_MEMBER, embed_metadata
+    from hydrofoil_env.craft.params import hydro_record, ref70
+
+    today = hydro_record(ref70().hydro)
+    with zipfile.ZipFile(model_path) as z:
+        meta = json.loads(z.read(POLICY_MEMBER))
+    assert meta["env"]["hydro"] == today
+    old = {**meta, "format": 1, "env": {k: v for k, v in meta["env"].items() if k != "hydro"}}
+    path = tmp_path / "old.zip"  # no config.json beside it: the .zip's metadata speaks
+    path.write_bytes(embed_metadata(open(model_path, "rb").read(), old))
+    grid = dict(sea_states=[3], headings=[0], n_seeds=1, duration_s=20, warmup_s=5)
+    cells = benchmark.make_cells(model=str(path), controllers=["acs", "model"], **grid)
+    assert [c["hydro"] for c in cells] == [{**today, **HYDRO_BEFORE_FORMAT_2}] * 2
+    assert benchmark.make_cells(model=None, controllers=["acs"], **grid)[0]["hydro"] == today
+
+
 def test_training_writes_the_policy_metadata(model_path):
     import zipfile
 

@@ -27,7 +27,9 @@ def test_acs_beats_trim_hold_in_a_fixed_sea(sea_runs):
     assert not a["terminated"] and a["termination_cause"] is None and a["foilborne_s"] == pytest.approx(60.0)
     assert a["hull_contacts"] == 0 and a["broaches"] == 0
     assert a["rms_heave_m"] < 0.15 and a["rms_accel_steering_mps2"] < 1.5
-    assert a["rms_heave_m"] < 0.5 * n["rms_heave_m"] and a["rms_accel_steering_mps2"] < n["rms_accel_steering_mps2"]
+    # ACS / trim-held heave: 0.43 with quasi-steady foils, 0.51 with the downwash delay and wave inertia
+    # (the default since they damp the trim-held craft's heave too: 0.204 -> 0.162 m)
+    assert a["rms_heave_m"] < 0.6 * n["rms_heave_m"] and a["rms_accel_steering_mps2"] < n["rms_accel_steering_mps2"]
 
 
 def test_metrics_have_every_key(sea_runs):

@@ -13,6 +13,7 @@ from spaces_env import SpacesOnlyEnv  # noqa: E402
 
 from baselines import cli_eval, policy_io  # noqa: E402
 from baselines.policy_io import (  # noqa: E402
+    HYDRO_BEFORE_FORMAT_2,
     POLICY_MEMBER,
     LegacyPolicyWarning,
     PolicyEnvMismatchWarning,
@@ -21,8 +22,11 @@ from baselines.policy_io import (  # noqa: E402
     make_metadata,
     read_policy_info,
 )
+from hydrofoil_env.craft.params import hydro_record, ref70  # noqa: E402
 
 SHIPPED = "agents/policies/ppo_residual_ss345/best_model.zip"
+HYDRO = hydro_record(ref70().hydro)  # today's foil model: the downwash delay and wave inertia on
+HYDRO_FORMAT_1 = {**HYDRO, **HYDRO_BEFORE_FORMAT_2}
 TRAINED_AS = {"control": "residual", "residual_scale": 0.3, "physics_dt": 0.01, "n_components": 64,
               "sea_sampling": "step"}
 
@@ -60,15 +64,16 @@ def test_round_trip_returns_the_policy_and_its_env_kwargs(saved):
     with zipfile.ZipFile(saved) as z:
         member = json.loads(z.read(POLICY_MEMBER))
     assert member["env"]["physics_dt"] == 0.01 and member["observation"]["layout_version"] == 1
+    assert member["format"] == 2 and member["env"]["hydro"] == HYDRO
     policy, env_kwargs = load_policy(saved)
     assert isinstance(policy, sb3.PPO)
     assert env_kwargs == {**TRAINED_AS, "agent_hz": 20.0, "acs_tuning": "default", "sensor_noise": False,
-                          "craft": "ref70"}
+                          "craft": "ref70", "hydro": HYDRO}
     info = read_policy_info(saved)
     assert info.source == "zip" and info.algo == "ppo" and info.assumed == ()
     assert info.evaluate_kwargs() == {"sb3_control": "residual", "residual_scale": 0.3, "dt": 0.01,
                                       "n_components": 64, "sea_sampling": "step", "acs_tuning": "default",
-                                      "control_dt": 0.05}
+                                      "control_dt": 0.05, "hydro": HYDRO}
     env = gym.make("hydrofoil_env/Seakeeping-v0", **env_kwargs)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -93,6 +98,37 @@ def test_evaluator_warns_when_it_flies_a_model_otherwise(saved):
     with pytest.warns(PolicyEnvMismatchWarning, match="control: model 'residual', env 'direct'"):
         evaluate(saved, sea="calm", duration=2.0, warmup=0.5, dt=0.01, sb3_control="direct", residual_scale=0.3,
                  n_components=64)
+
+
+def test_format_1_models_fly_the_foil_model_of_their_time(tmp_path):
+    """Format 1 predates ``hydro``: the downwash delay and wave inertia were off, and the model says so."""
+    meta = make_metadata(algo="ppo", env_kwargs=TRAINED_AS)
+    assert HYDRO_BEFORE_FORMAT_2 == {"downwash_delay": False, "wave_inertia": False} != {
+        k: HYDRO[k] for k in HYDRO_BEFORE_FORMAT_2}
+    old = {**meta, "format": 1, "env": {k: v for k, v in meta["env"].items() if k != "hydro"}}
+    info = read_policy_info(_save(tmp_path / "old.zip", old))
+    assert info.env["hydro"] == HYDRO_FORMAT_1 and info.evaluate_kwargs()["hydro"] == HYDRO_FORMAT_1
+    with pytest.warns(PolicyEnvMismatchWarning, match="hydro.downwash_delay: model False, env True") as rec:
+        policy_io.check_env(info, gym.make("hydrofoil_env/Seakeeping-v0", **{**info.env_kwargs, "hydro": None}))
+    assert "hydro.wave_inertia: model False, env True" in str(rec[0].message)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert policy_io.check_env(info, gym.make("hydrofoil_env/Seakeeping-v0", **info.env_kwargs)) == []
+    new = {**old, "format": 2}  # format 2 must say
+    with pytest.raises(PolicyFileError, match="must record the env's 'hydro' options"):
+        read_policy_info(_save(tmp_path / "new.zip", new))
+    bad = {**meta, "env": {**meta["env"], "hydro": {"wave_inertia": "yes"}}}
+    with pytest.raises(PolicyFileError, match="wave_inertia must be True or False"):
+        read_policy_info(_save(tmp_path / "bad.zip", bad))
+
+
+@pytest.mark.parametrize("folder", ["ppo_residual_ss345", "ppo_residual_mirror_ss2345", "sac_residual_ss2345",
+                                    "td3_residual_ss2345"])
+def test_shipped_policies_fly_the_foil_model_they_were_trained_in(folder):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", LegacyPolicyWarning)
+        info = read_policy_info(f"agents/policies/{folder}/best_model.zip")
+    assert info.env["hydro"] == HYDRO_FORMAT_1
 
 
 def test_shipped_policy_falls_back_with_a_warning():

@@ -54,8 +54,21 @@ def _err(h: np.ndarray, target: np.ndarray) -> tuple[float, float]:
             float(np.abs(np.degrees(np.angle(h / target))).max()))
 
 
+QS = {"downwash_delay": False, "wave_inertia": False}
+"""The quasi-steady foil model each option is checked against (the delay and the inertia are on by default)."""
+
+
+def _qs_params(**kw):
+    """REF-70 with the quasi-steady foil model plus the options ``kw``."""
+    return dataclasses.replace(ref70(), hydro=HydroParams(**{**QS, **kw}))
+
+
+def _qs_model(**kw):
+    return build_model(_qs_params(**kw))
+
+
 def _hydro_model(**kw):
-    m = build_model(dataclasses.replace(ref70(), hydro=HydroParams(**kw)))
+    m = _qs_model(**kw)
     return m, trim(m)
 
 
@@ -68,8 +81,8 @@ def _assert_trim_at_rest(m, tr, trq, states: slice, atol: float = 1e-12) -> None
 
 @pytest.fixture(scope="module")
 def craft():
-    m = build_model(dataclasses.replace(ref70(), hydro=HydroParams(unsteady_lift="sears")))
-    mq = build_model(ref70())
+    m = _qs_model(unsteady_lift="sears")
+    mq = _qs_model()
     return m, trim(m), mq, trim(mq)
 
 
@@ -180,7 +193,7 @@ def test_trim_is_unchanged(craft):
     _assert_trim_at_rest(m, tr, trq, layout(m).lift)
     assert tr.pitch == trq.pitch and tr.residual < 1e-12
     tp = trim(m, solve="pitch")
-    tpq = trim(build_model(ref70()), solve="pitch")
+    tpq = trim(_qs_model(), solve="pitch")
     assert abs(tp.pitch - tpq.pitch) < 1e-12
 
 
@@ -207,16 +220,17 @@ def test_craft_file_key():
     assert cf.parse_craft(base.replace(line + "\n", "")).hydro.unsteady_lift == "quasi_steady"  # older files
     sears = dataclasses.replace(ref70(), hydro=HydroParams(unsteady_lift="sears", downwash_delay=True))
     assert cf.parse_craft(cf.dump_craft(sears)) == sears
-    assert cf.parse_craft(base.replace("downwash_delay = false", "downwash_delay = true")).hydro.downwash_delay
+    assert not cf.parse_craft(base.replace("downwash_delay = true", "downwash_delay = false")).hydro.downwash_delay
+    assert cf.parse_craft(base.replace("downwash_delay = true", "#")).hydro.downwash_delay  # older files: the default
     with pytest.raises(cf.CraftFileError, match=r"\[hydro\] downwash_delay must be true or false, got 1"):
-        cf.parse_craft(base.replace("downwash_delay = false", "downwash_delay = 1"))
+        cf.parse_craft(base.replace("downwash_delay = true", "downwash_delay = 1"))
     full = dataclasses.replace(ref70(), hydro=HydroParams(unsteady_lift="theodorsen_sears", downwash_delay=True,
                                                           wave_inertia=True))
     assert cf.parse_craft(cf.dump_craft(full)) == full
-    assert cf.parse_craft(base.replace("wave_inertia = false", "wave_inertia = true")).hydro.wave_inertia
-    assert not cf.parse_craft(base.replace("wave_inertia = false", "#")).hydro.wave_inertia  # older files
+    assert not cf.parse_craft(base.replace("wave_inertia = true", "wave_inertia = false")).hydro.wave_inertia
+    assert cf.parse_craft(base.replace("wave_inertia = true", "#")).hydro.wave_inertia  # older files: the default
     with pytest.raises(cf.CraftFileError, match=r"\[hydro\] wave_inertia must be true or false, got 'yes'"):
-        cf.parse_craft(base.replace("wave_inertia = false", 'wave_inertia = "yes"'))
+        cf.parse_craft(base.replace("wave_inertia = true", 'wave_inertia = "yes"'))
     cases = [('unsteady_lift = "wagner"', "[hydro] unsteady_lift must be one of 'quasi_steady', 'lag', 'sears', "
                                           "'theodorsen_sears', got 'wagner'"),
              ('unsteady_lift = "theodorsen_sears"\nlift_lag_chords = 2.0',
@@ -238,7 +252,7 @@ def test_craft_file_key():
 
 @pytest.fixture(scope="module")
 def delayed():
-    m = build_model(dataclasses.replace(ref70(), hydro=HydroParams(downwash_delay=True)))
+    m = _qs_model(downwash_delay=True)
     return m, trim(m)
 
 
@@ -252,7 +266,7 @@ def test_delay_fit_is_a_delay():
 def test_kernel_downwash_delay_matches_transport_time(delayed):
     """Rear-strip C_L per symmetric front-flap motion (front lift -> downwash) against exp(-i omega l / U)."""
     m, tr = delayed
-    mq = build_model(ref70())
+    mq = _qs_model()
     trq = trim(mq)
     ns = m.strip.shape[0]
     lay = layout(m)
@@ -276,7 +290,7 @@ def test_kernel_downwash_delay_matches_transport_time(delayed):
 
 def test_delay_trim_is_unchanged(delayed):
     m, tr = delayed
-    trq = trim(build_model(ref70()))
+    trq = trim(_qs_model())
     _assert_trim_at_rest(m, tr, trq, layout(m).delay)
     _assert_trim_at_rest(*_hydro_model(downwash_delay=True, unsteady_lift="sears"), trq, slice(I_LIFT, None))
     _assert_trim_at_rest(*_hydro_model(downwash_delay=True, lift_lag_chords=2.0), trq, slice(I_LIFT, None), 1e-9)
@@ -347,7 +361,7 @@ def test_theodorsen_fit_matches_the_exact_function():
 def test_split_motion_response_matches_theodorsen(split):
     """Small-signal plunge (body w -> strip C_L, the kernel's Jacobians): Theodorsen's C(k), not Sears."""
     m, tr = split
-    mq = build_model(ref70())
+    mq = _qs_model()
     ns = m.strip.shape[0]
     lift = layout(m).lift
     assert lift == slice(I_LIFT, I_LIFT + 4 * ns)
@@ -367,7 +381,7 @@ def test_split_motion_response_matches_theodorsen(split):
 def test_split_gust_response_matches_sears(split, k):
     """Nonlinear kernel in a uniform harmonic orbital gust (0.2 m/s), RK4 on the lift states: Sears' function."""
     m, tr = split
-    mq = build_model(ref70())
+    mq = _qs_model()
     ns = m.strip.shape[0]
     j = int(np.flatnonzero(m.strip[:, S_FRONT] > 0.5)[ns // 4])
     c = m.strip[j, S_CHORD]
@@ -380,14 +394,14 @@ def test_split_gust_response_matches_sears(split, k):
 
 def test_split_trim_and_steady_state_are_quasi_steady(split):
     m, tr = split
-    _assert_trim_at_rest(m, tr, trim(build_model(ref70())), slice(I_LIFT, None))
+    _assert_trim_at_rest(m, tr, trim(_qs_model()), slice(I_LIFT, None))
     x = tr.state.x.copy()  # a steady non-trim state: the filters at rest give the quasi-steady forces
     x[0, IW] += 0.4
     x[0, I_DELTA:I_DELTA + 3] += 0.03
     sea = calm_view(1)
     st = _with_lift(m, CoreState(x, tr.state.aux), tr.command, sea)
     xd, d = evaluate(m, st, tr.command, sea)
-    mq = build_model(ref70())
+    mq = _qs_model()
     xdq, dq = evaluate(mq, CoreState(x[:, :layout(mq).n_state], tr.state.aux), tr.command, sea)
     assert np.abs(xd[0, layout(m).lift]).max() < 1e-12
     np.testing.assert_allclose(xd[0, 6:12], xdq[0, 6:12], rtol=1e-12, atol=1e-12)
@@ -412,7 +426,7 @@ def test_inertia_force_is_added_mass_times_gust_acceleration(inertia, f_hz):
     """Foil Z force with the option over without, in a uniform gust w = a sin(omega t) (shaped-noise table
     mode, sampled point by point): 1 + sum(m_a) d(w_n)/dt / Z_qs (w_n = -w at level trim), to 0.05 dB / 0.5 deg."""
     m, tr = inertia
-    mq = build_model(ref70())
+    mq = _qs_model()
     omega = 2 * np.pi * f_hz
     assert layout(m).n_state == layout(mq).n_state  # no state
     r = harmonic_ratio(m, tr, mq, slice(0, 0), D_TAU_FOIL + 2, omega, 0.01, settle_s=0.0)
@@ -429,7 +443,7 @@ def test_inertia_force_in_a_regular_wave_follows_the_strips(inertia):
     from hydrofoil_env.sea import components_view
 
     m, tr = inertia
-    mq = build_model(ref70())
+    mq = _qs_model()
     omega, a, chi = 1.1, 0.5, np.radians(160.0)  # wave travelling towards 160 deg (a bow sea for a craft at 0)
     k = omega**2 / 9.80665
     n = 12  # >= 8 equal components: the row sampler (1/12 of the amplitude each, same wave)
@@ -460,7 +474,7 @@ def test_inertia_is_inert_in_calm_water(inertia):
 
     m, tr = inertia
     a = simulate(m, calm_view(1), tr.command, 2.0, 0.025, initial=tr)
-    b = simulate(build_model(ref70()), calm_view(1), tr.command, 2.0, 0.025)
+    b = simulate(_qs_model(), calm_view(1), tr.command, 2.0, 0.025)
     np.testing.assert_array_equal(a.x, b.x)
 
 
@@ -472,7 +486,7 @@ def test_inertia_with_the_sea_held(inertia, sampling):
     from hydrofoil_env.sim.core import advance
 
     m, tr = inertia
-    mq = build_model(ref70())
+    mq = _qs_model()
     omega, a, n = 1.3, 0.6, 12
     k = omega**2 / 9.80665
     view = components_view(np.full((1, n), a / n), np.full((1, n), omega), np.full((1, n), -k),

@@ -60,11 +60,12 @@ def test_simulate_ramps_from_its_start_and_keeps_the_view_ramp_by_default(model,
     assert np.array_equal(a.x, b.x)
     c = simulate(model, view, None, 2.0, 0.025, initial=trimmed)  # no ramp: the view's own (none)
     assert not np.array_equal(a.x, c.x)
-    # the ramped run starts at trim in calm water: after the first step it is within 1e-6 of the
-    # calm-water run (the ramp is ~2e-5 at the step midpoint), the unramped one is not
+    # the ramped run starts at trim in calm water: after the first step it is within 1e-5 of the
+    # calm-water run (the ramp is ~2e-5 at the step midpoint; the wave inertia also sees the ramp's own
+    # rate, 3e-3 1/s there: 1.8e-6 with it, 2e-7 without), the unramped one is 1e-2 away
     calm = simulate(model, calm_view(1), None, 0.025, 0.025, initial=trimmed)
     assert np.array_equal(a.x[:, 0], calm.x[:, 0])
-    assert np.abs(a.x[:, 1] - calm.x[:, 1]).max() < 1e-6 < np.abs(c.x[:, 1] - calm.x[:, 1]).max()
+    assert np.abs(a.x[:, 1] - calm.x[:, 1]).max() < 1e-5 < 1e-3 < np.abs(c.x[:, 1] - calm.x[:, 1]).max()
     with pytest.raises(ValueError, match=r"sea_ramp_s must be in \[0, 600\] s"):
         simulate(model, view, None, 1.0, 0.025, initial=trimmed, sea_ramp_s=-1.0)
 

@@ -1,12 +1,26 @@
 """``sea_sampling="step"`` / ``"call"`` (sea held over the RK4 step / the call), ``advance(..., final_diag=True)``."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from conftest import random_head_seas, regular_head_sea
 
 from hydrofoil_env.constants import DEG
+from hydrofoil_env.craft.model import build_model
+from hydrofoil_env.craft.params import HydroParams, ref70
 from hydrofoil_env.sea.core_view import components_view
 from hydrofoil_env.sim import Advanced, CoreState, advance, evaluate
+from hydrofoil_env.sim.trim import trim
+
+_IDX = [2, 3, 4, 6, 7, 8, 9, 10, 11]
+
+
+@pytest.fixture(scope="module")
+def qs():
+    """REF-70 without the wave inertia: a held sample is then the whole sea's error (the orders below)."""
+    m = build_model(replace(ref70(), hydro=HydroParams(wave_inertia=False)))
+    return m, trim(m)
 
 
 def _state(trimmed):
@@ -20,7 +34,8 @@ def _run(model, state, cmd, sea, dt, duration, mode):
     return advance(model, state, cmd, sea, 0.0, dt, int(round(duration / dt)), sea_sampling=mode).state.x[0]
 
 
-def test_step_mode_is_second_order_and_close_to_stage(model, trimmed):
+def test_step_mode_is_second_order_and_close_to_stage(qs):
+    model, trimmed = qs
     sea = regular_head_sea(1, height=1.0, length=40.0, phase=0.4)
     st = _state(trimmed)
     cmd = trimmed.command.copy()
@@ -61,8 +76,30 @@ def test_call_mode_is_step_mode_for_one_step_calls(model, trimmed):
     assert np.array_equal(a.x, b.x) and np.array_equal(a.aux, b.aux)
 
 
-def test_call_mode_is_second_order_in_the_hold_interval(model, trimmed):
+def test_held_wave_inertia_is_first_order_and_as_small_at_the_working_steps(model, trimmed, qs):
+    """The held wave-inertia rate is taken along the step-start body velocity, not the midpoint's: O(dt).
+
+    Its convective part (v . grad w) misses a dt/2 of body acceleration, so step mode converges at
+    first order with the term on (the sea alone: second order, above). At the 0.025 / 0.01 s steps
+    flown its error is 1.3x / 1.8x that of the craft without the term (measured; bound 2x).
+    """
+    sea = regular_head_sea(1, height=1.0, length=40.0, phase=0.4)
+    cmd = trimmed.command.copy()
+    cmd[3] = 0.5 * DEG
+    dts = (0.025, 0.01, 0.005, 0.0025)
+    err = {}
+    for name, (m, tr) in (("inertia", (model, trimmed)), ("qs", qs)):
+        st = _state(tr)
+        ref = _run(m, st, cmd, sea, 0.00125, 2.0, "stage")[_IDX]
+        err[name] = [np.abs(_run(m, st, cmd, sea, dt, 2.0, "step")[_IDX] - ref).max() for dt in dts]
+    order = np.log2(err["inertia"][2] / err["inertia"][3])
+    assert 0.9 < order < 1.6 and 1.9 < np.log2(err["qs"][2] / err["qs"][3]) < 2.1
+    assert err["inertia"][0] < 2.0 * err["qs"][0] and err["inertia"][1] < 2.0 * err["qs"][1]
+
+
+def test_call_mode_is_second_order_in_the_hold_interval(qs):
     """One sample held over n RK4 steps: the forcing error scales with (n dt)^2 at a fixed dt."""
+    model, trimmed = qs
     sea = regular_head_sea(1, height=1.0, length=40.0, phase=0.4)
     st = _state(trimmed)
     cmd = trimmed.command.copy()
