@@ -14,7 +14,7 @@ time of this process is reported too, because the machine may be shared.
 Usage::
 
     python benchmarks/bench_core.py [--json OUT.json] [--quick] [--dt 0.01] [--seconds 2] [--sea-sampling stage,step]
-        [--unsteady-lift quasi_steady|lag|sears|theodorsen_sears] [--downwash-delay] [--wave-inertia]
+        [--unsteady-lift quasi_steady|lag|sears|theodorsen_sears] [--[no-]downwash-delay] [--[no-]wave-inertia]
 
 Targets on the 2-core reference machine: >= 150,000 steps/s for one craft, >= 600,000 batched.
 """
@@ -104,8 +104,11 @@ def main(argv: list[str] | None = None) -> int:
                     "(stage, step; wave seas only: calm water has nothing to hold)")
     ap.add_argument("--unsteady-lift", default="quasi_steady", choices=list(UNSTEADY_LIFT_MODELS),
                     help="HydroParams.unsteady_lift of the craft (lag: lift_lag_chords = 2)")
-    ap.add_argument("--downwash-delay", action="store_true", help="HydroParams.downwash_delay on")
-    ap.add_argument("--wave-inertia", action="store_true", help="HydroParams.wave_inertia on")
+    defaults = ref70().hydro
+    ap.add_argument("--downwash-delay", action=argparse.BooleanOptionalAction, default=defaults.downwash_delay,
+                    help="HydroParams.downwash_delay (default: the craft's, on)")
+    ap.add_argument("--wave-inertia", action=argparse.BooleanOptionalAction, default=defaults.wave_inertia,
+                    help="HydroParams.wave_inertia (default: the craft's, on)")
     args = ap.parse_args(argv)
     p = ref70()
     hydro = replace(p.hydro, unsteady_lift=args.unsteady_lift, downwash_delay=args.downwash_delay,
