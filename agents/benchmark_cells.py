@@ -15,7 +15,7 @@ from baselines.sweep import CellFailure, SweepInterrupted
 from hydrofoil_env.cli.options import DEFAULT_WARMUP_S, check_env_range, craft_file_sha256, resolve_craft_arg
 from hydrofoil_env.cli.options import warmup_s as resolve_warmup
 from hydrofoil_env.craft.craft_file import SHIPPED
-from hydrofoil_env.craft.params import hydro_record, ref70
+from hydrofoil_env.craft.params import hydro_record, ref70, with_hydro
 from hydrofoil_env.sea.core_view import SEA_RAMP_S
 from hydrofoil_env.sea.spectra import SPECTRA
 from hydrofoil_env.sim.core import PHYSICS_DT, SEA_SAMPLINGS
@@ -130,8 +130,12 @@ def make_cells(*, model: str | None, sea_states: Iterable[int | str], headings: 
     given = {"dt": dt, "n_components": n_components, "sea_sampling": sea_sampling,
              "sea_ramp_s": None if sea_ramp_s is None else float(sea_ramp_s)}
     fly.update({k: v for k, v in given.items() if v is not None})
-    if fly["hydro"] is None:  # the craft's own options, written out
-        fly["hydro"] = hydro_record((resolve_craft_arg(craft) or ref70()).hydro)
+    if "model" in controllers and craft is not None:  # another craft keeps its own foil properties
+        from baselines.policy_io import model_hydro
+
+        fly["hydro"] = model_hydro(info, craft)
+    # written out in full on the craft flown (None: the craft's own options)
+    fly["hydro"] = hydro_record(with_hydro(resolve_craft_arg(craft) or ref70(), fly["hydro"]).hydro)
     steps = fly["control_dt"] / fly["dt"]
     if abs(steps - round(steps)) > 1e-9 or round(steps) < 1:
         raise ValueError(f"--dt {fly['dt']:g} s must divide the controller period {fly['control_dt']:g} s")

@@ -476,12 +476,27 @@ def _resume_config(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
             raise ValueError(f"--resume {run_dir!r}: its craft file {craft['path']} changed since the run started "
                              f"(SHA-256 {now[:12]}..., the run's {craft['sha256'][:12]}...; its text is in "
                              "config.json's \"craft\")")
+    kw = config.setdefault("env_kwargs", {})
+    if "hydro" not in kw:  # keep the foil model the run was trained in when the defaults have moved on
+        kw["hydro"] = _run_hydro(config)
+        write_json_atomic(path, config)
     if args.timesteps is not None:
         config["timesteps"] = int_in("--timesteps", args.timesteps, 1, MAX_TIMESTEPS)
         config.setdefault("resumes", []).append({"timesteps": config["timesteps"],
                                                  "command": args.command})
         write_json_atomic(path, config)
     return config, run_dir
+
+
+def _run_hydro(config: dict[str, Any]) -> dict[str, Any]:
+    """The foil-model options a run's checkpoints were trained with (its metadata's; format 1 / none: the old ones)."""
+    from baselines.policy_io import format1_hydro
+
+    meta = config.get("policy") or {}
+    env = meta.get("env") or {}
+    if meta.get("format", 1) >= 2 and isinstance(env.get("hydro"), dict):
+        return dict(env["hydro"])
+    return format1_hydro(config["env_kwargs"].get("craft", "ref70"))
 
 
 if __name__ == "__main__":

@@ -19,13 +19,17 @@ read and checked as plain JSON before anything is unpickled; a file that is not 
 ``config.json`` that does not match it is a usage error, exit 2, before any flight): its control
 mode (``--sb3-control``), residual scale and ACS tuning, and the physics step, controller period,
 spectral components and sea sampling it was trained with are the defaults of ``--dt``,
-``--control-dt-s``, ``--n-components`` and ``--sea-sampling``. An option given that differs from
+``--control-dt-s``, ``--n-components`` and ``--sea-sampling``, and its foil-model options those of
+``--hydro`` (each ``--hydro KEY=VALUE`` replaces one of them; on another ``--craft`` only the
+options that choose the foil model are the model's). An option given that differs from
 the model's warns with the difference (``PolicyEnvMismatchWarning``). Loading a model unpickles
 parts of it (as SB3 and RLlib do), which can run arbitrary code: evaluate only models you trust.
 
 ``--craft FILE_OR_NAME`` flies ``ref70_canard`` or your own craft file (:mod:`hydrofoil_env.craft.craft_file`;
 ``hydrofoil-craft export`` / ``check``) instead of REF-70; a bad file is a usage error, exit 2, in one
-line naming the key, its unit and range.
+line naming the key, its unit and range. ``--hydro KEY=VALUE ...`` replaces foil-model options of
+the craft flown (``HydroParams`` fields; e.g. ``downwash_delay=false wave_inertia=false`` for the
+quasi-steady foils of earlier releases), checked on that craft before any flight.
 
 Speeds and headings are the Gymnasium env's ranges (:mod:`hydrofoil_env.cli.options`): the speeds
 at which the craft trims foilborne and headings within +-180 deg; ``--warmup-s`` defaults to
@@ -135,7 +139,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--sea-sampling", default=None, choices=list(SEA_SAMPLINGS),
                    help="sea sampled every RK4 stage, step, or once per controller call (default: a model's, "
                         "else step)")
-    p.add_argument("--hydro", nargs="+", default=None, metavar="KEY=VALUE", help=HYDRO_HELP)
+    p.add_argument("--hydro", nargs="+", action="extend", default=None, metavar="KEY=VALUE", help=HYDRO_HELP)
     p.add_argument("--json", default=None, help="write {\"runs\": [...]} here (parent folders are created)")
     p.add_argument("--plots", default=None, help="write time-history and spectrum PNGs (Figs 2-7) into this folder")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -163,11 +167,15 @@ def resolve_model_settings(args: argparse.Namespace) -> Any:
     info = None
     known: dict[str, Any] = {}
     if args.controller not in ("acs", "none"):
-        from .policy_io import read_policy_info
+        from .policy_io import model_hydro, read_policy_info
 
         info = read_policy_info(args.controller)
         known = info.evaluate_kwargs()
         known["control_dt_s"] = known.pop("control_dt", None)
+    if getattr(args, "hydro", None) is not None and known.get("hydro") is not None:  # on top of the model's
+        args.hydro = {**model_hydro(info, getattr(args, "craft", None)), **args.hydro}
+    elif known.get("hydro") is not None:
+        known["hydro"] = model_hydro(info, getattr(args, "craft", None))
     for key, default in EVAL_DEFAULTS.items():
         if getattr(args, key, None) is None:
             setattr(args, key, known.get(key) if known.get(key) is not None else default)
@@ -212,6 +220,8 @@ def _validate(args: argparse.Namespace) -> None:
         args.craft_params = resolve_craft_arg(args.craft)
     if not isinstance(getattr(args, "hydro", None), dict):
         args.hydro = parse_hydro_arg(getattr(args, "hydro", None))
+        if args.hydro is not None:  # on the craft flown, not only on REF-70
+            with_hydro(getattr(args, "craft_params", None) or ref70(), args.hydro, what="--hydro")
     resolve_model_settings(args)
     if not 1 <= args.n_components <= 5000:
         raise ValueError(f"--n-components must be an integer in [1, 5000], got {args.n_components}")

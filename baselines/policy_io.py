@@ -16,7 +16,10 @@ file's bytes when the model was trained; ``config.json``'s ``"craft"`` keeps the
 (:func:`hydrofoil_env.craft.params.hydro_record`), so a later change of the defaults does not change
 the physics a saved model is flown in. Format 1 (before ``"hydro"``) was written while the downwash
 delay and the wave inertia were off by default: such a model reads as :data:`HYDRO_BEFORE_FORMAT_2`
-(a fact of its version, not a guess, so no warning), as do pre-metadata ``config.json`` files.
+(:func:`format1_hydro`: for a craft file, only the keys the file does not set; a fact of its
+version, not a guess, so format-1 metadata reads without a warning). A pre-metadata ``config.json``
+takes it from :data:`LEGACY_FALLBACK`, with the :class:`LegacyPolicyWarning` every assumed setting
+gets.
 
 ``hydrofoil-train`` writes it twice: as the ``.zip`` member :data:`POLICY_MEMBER` of every model it
 saves (``checkpoint.zip``, ``best_model.zip``, ``final_model.zip``) and under ``"policy"`` in the
@@ -89,9 +92,11 @@ __all__ = [
     "check_env",
     "embed_metadata",
     "env_differences",
+    "format1_hydro",
     "load_model",
     "load_policy",
     "make_metadata",
+    "model_hydro",
     "read_policy_info",
     "warn_mismatch",
 ]
@@ -108,6 +113,24 @@ FLY_KEYS = ("control", "residual_scale", "physics_dt", "agent_hz", "n_components
 
 HYDRO_BEFORE_FORMAT_2: dict[str, Any] = {"downwash_delay": False, "wave_inertia": False}
 """The foil-model options of every model saved before metadata format 2 (the defaults of their time)."""
+
+def format1_hydro(craft: object) -> dict[str, Any]:
+    """The ``hydro`` overrides a model saved before metadata format 2 was trained with, for its ``craft``.
+
+    :data:`HYDRO_BEFORE_FORMAT_2` for a shipped craft name; for a craft file, only those of its
+    keys the file's ``[hydro]`` table does not set (a file that sets one flew it as it said).
+    """
+    if not isinstance(craft, (str, os.PathLike)) or str(craft) in ("ref70", "ref70_canard"):
+        return dict(HYDRO_BEFORE_FORMAT_2)
+    import tomllib
+
+    try:
+        with open(os.path.expanduser(os.fspath(craft)), "rb") as f:
+            table = tomllib.load(f).get("hydro", {})
+    except (OSError, tomllib.TOMLDecodeError):
+        return dict(HYDRO_BEFORE_FORMAT_2)  # the env's own check names the file's problem
+    return {k: v for k, v in HYDRO_BEFORE_FORMAT_2.items() if k not in table}
+
 
 LEGACY_FALLBACK: dict[str, Any] = {"residual_scale": 0.25, "physics_dt": 0.01, "agent_hz": 20.0, "n_components": 200,
                                    "sea_sampling": "step", "acs_tuning": "default", "sensor_noise": False,
@@ -283,7 +306,7 @@ def _check_env(env: Any, where: str) -> dict[str, Any]:
 
 
 def _check_metadata(meta: Any, where: str) -> dict[str, Any]:
-    """A format-1 metadata object, validated (layout, sizes, env settings)."""
+    """A metadata object of format 1 to :data:`POLICY_FORMAT`, validated (layout, sizes, env settings)."""
     from hydrofoil_env.envs.spaces import ACTION_NAMES, N_OBS, OBS_LAYOUT_VERSION
 
     if not isinstance(meta, dict):
@@ -307,9 +330,15 @@ def _check_metadata(meta: Any, where: str) -> dict[str, Any]:
                               f"actions; the env has {N_OBS} and {len(ACTION_NAMES)}")
     env = meta.get("env")
     if fmt == 1 and isinstance(env, dict) and "hydro" not in env:
-        env = {**env, "hydro": HYDRO_BEFORE_FORMAT_2}
-    if fmt >= 2 and isinstance(env, dict) and "hydro" not in env:
-        raise PolicyFileError(f"{where}: format-{fmt} metadata must record the env's 'hydro' options")
+        env = {**env, "hydro": format1_hydro(env.get("craft", "ref70"))}
+    if fmt >= 2 and isinstance(env, dict):
+        from hydrofoil_env.craft.params import HydroParams, hydro_record
+
+        hydro = env.get("hydro")
+        missing = sorted(set(hydro_record(HydroParams())) - set(hydro)) if isinstance(hydro, dict) else ["(all)"]
+        if missing:
+            raise PolicyFileError(f"{where}: format-{fmt} metadata must record every 'hydro' option; "
+                                  f"missing {', '.join(missing)}")
     env = _check_env(env, where)
     if "control" not in env:
         raise PolicyFileError(f"{where}: the env settings must include 'control'")
@@ -479,6 +508,11 @@ def read_policy_info(path: str | os.PathLike, *, warn: bool = True) -> PolicyInf
             algo = fam[0]
     if warn and assumed:  # every check passed: now say what was assumed
         warnings.warn(legacy_note, LegacyPolicyWarning, stacklevel=1)
+    if warn and env.get("craft") == "ref70_canard" and (meta is None or meta.get("format", 1) < 2):
+        warnings.warn(f"{path} was trained on ref70_canard before metadata format 2, when the env put the "
+                      "canard's bow height sensor 10 m forward of the CG; the env (as the evaluator always did) "
+                      "now flies the canard's own 11 m station, so the model's height observations differ",
+                      LegacyPolicyWarning, stacklevel=1)
     return PolicyInfo(path=path, framework=framework, algo=algo, env=env, assumed=assumed, source=source,
                       config_path=cfg_path, metadata=meta or {})
 
@@ -523,6 +557,30 @@ def load_policy(path: str | os.PathLike) -> tuple[Any, dict[str, Any]]:
     """
     info = read_policy_info(path, warn=True)
     return load_model(info), info.env_kwargs
+
+
+def model_hydro(info: PolicyInfo, craft: str | os.PathLike | None) -> dict[str, Any] | None:
+    """The foil-model options to fly the model of ``info`` with on ``craft`` (a ``--craft`` value, None: its own).
+
+    Its full ``hydro`` record on the craft it was trained on; on another craft only the options
+    that choose the foil model (:data:`~hydrofoil_env.craft.params.HYDRO_MODEL_CHOICES`), so the
+    other craft keeps its own foil properties. None when the metadata records none.
+    """
+    from hydrofoil_env.craft.params import HYDRO_MODEL_CHOICES
+
+    hydro = info.env.get("hydro")
+    if hydro is None or craft is None or _same_craft(info.env.get("craft"), craft):
+        return None if hydro is None else dict(hydro)
+    return {k: hydro[k] for k in HYDRO_MODEL_CHOICES if k in hydro}
+
+
+def _same_craft(a: object, b: object) -> bool:
+    if a is None or b is None:
+        return a is b
+    def norm(c: object) -> str:
+        c = os.fspath(c)
+        return c if c in ("ref70", "ref70_canard") else os.path.abspath(os.path.expanduser(c))
+    return norm(a) == norm(b)
 
 
 def env_differences(expected: Mapping[str, Any], actual: Mapping[str, Any],

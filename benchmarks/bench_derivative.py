@@ -2,7 +2,7 @@
 
 Times, in a compiled loop (best of ``--repeat``):
 
-* one derivative evaluation as the core runs it (``derivative_inline`` with the held-sea buffer of
+* one derivative evaluation as the core runs it (``derivative_kernel`` with the held-sea buffer of
   ``sea_sampling="step"``) in calm water, in the default spectral sea with the sea already held
   (RK4 stages 2-4), and with the sea sampled afresh (stage 1: every strip, strut and hull point);
 * the spectral-sea row sampler (``components_line_row``) for rows of 10 and 5 submerged points
@@ -33,7 +33,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from hydrofoil_env.craft.dynamics import (  # noqa: E402
     _FAST_ROW_MIN,
-    derivative_inline,
+    derivative_kernel,
     hold_context,
     line_scratch,
     point_lines,
@@ -55,7 +55,7 @@ def _eval_loop(reps, model, sea, x, u, aux, zb, xdot, work, diag, hold, ctx, lin
     for r in range(reps):
         if fresh:
             hold[:, 4] = 0.0
-        derivative_inline(model, sea, 0, 0.001 * r, x, u, aux, zb, xdot, work, diag, False, True, hold, ctx, lines,
+        derivative_kernel(model, sea, 0, 0.001 * r, x, u, aux, zb, xdot, work, diag, False, True, hold, ctx, lines,
                           ln, use_lines)
         s += xdot[8]
     return s

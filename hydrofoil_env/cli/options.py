@@ -162,7 +162,8 @@ def craft_record(value: str, params: CraftParams) -> dict[str, str]:
 
 HYDRO_HELP = ("foil-model options replaced, as KEY=VALUE (HydroParams fields, SI; true/false for switches), e.g. "
               "--hydro downwash_delay=false wave_inertia=false for the quasi-steady downwash without wave inertia "
-              "(default: the craft's own; a saved model's are its training env's)")
+              "(default: the craft's own; a saved model's are its training env's, and these replace single ones "
+              "of them)")
 """Help text of ``--hydro``."""
 
 
@@ -183,18 +184,20 @@ def parse_hydro_arg(values: list[str] | None, *, flag: str = "--hydro") -> dict[
         key, sep, text = str(item).partition("=")
         if not sep or not key:
             raise ValueError(f"{flag} takes KEY=VALUE items, got {item!r}")
+        if key in out:
+            raise ValueError(f"{flag}: {key} is given twice")
         if key not in hydro_record(defaults):
             with_hydro(ref70(), {key: text}, what=flag)  # raises, listing the known options
         kind = type(getattr(defaults, key))
         if kind is bool:
             if text.lower() not in ("true", "false"):
-                raise ValueError(f"{flag} {key} must be true or false, got {text!r}")
+                raise ValueError(f"{flag}: {key} must be true or false, got {text!r}")
             out[key] = text.lower() == "true"
         elif kind is float:
             try:
                 out[key] = float(text)
             except ValueError:
-                raise ValueError(f"{flag} {key} must be a number, got {text!r}") from None
+                raise ValueError(f"{flag}: {key} must be a number, got {text!r}") from None
         else:
             out[key] = text
     with_hydro(ref70(), out, what=flag)

@@ -206,7 +206,7 @@ from .unsteady import (
     delayed_downwash,
 )
 
-__all__ = ["LineSet", "derivative", "derivative_inline", "hold_context", "held_point", "hull_row_velocities",
+__all__ = ["LineSet", "derivative", "derivative_kernel", "hold_context", "held_point", "hull_row_velocities",
            "line_scratch", "point_lines", "sample_points", "sea_point", "sea_sample"]
 
 def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full, held, hold, ctx, lines, ln,
@@ -579,7 +579,10 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
         diag[D_SENS + 10] = uu
 
 
-_derivative_compiled = njit(cache=True, nogil=True)(_derivative)
+derivative_kernel = njit(cache=True, nogil=True)(_derivative)
+"""Compiled :func:`_derivative`, called (not inlined) by the core's RK4 loop and :func:`derivative`: 4.7 s
+less cold compile (40.2 -> 35.4 s to the env's first step), no measured cost in a wave sea, 8 % in calm
+water (README, "Unsteady foil terms"); bit-identical results."""
 
 
 @njit(cache=True, nogil=True)
@@ -592,9 +595,6 @@ def derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full):
     n_pts = model.strip.shape[0] + 3 + model.hull.shape[0]
     e = np.zeros((1, 1), dtype=np.int64)
     lines = LineSet(np.full(n_pts, -1, dtype=np.int64), e, np.zeros((1, 6)), e.copy(), np.zeros(3))
-    _derivative_compiled(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full, False,
-                         np.zeros((n_pts, N_SB)), np.zeros(N_CTX), lines, line_scratch(sea, i, n_pts), False)
+    derivative_kernel(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full, False,
+                      np.zeros((n_pts, N_SB)), np.zeros(N_CTX), lines, line_scratch(sea, i, n_pts), False)
 
-derivative_inline = njit(inline="always")(_derivative)
-"""The same function inlined at numba-IR level into its caller (the RK4 loop has one call site), which
-saves the ~0.3 us per call of passing ~20 array structs."""

@@ -25,11 +25,14 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
+import numpy as np
+
 from ..constants import DEG, KNOT, LONG_TON
 from ..validation import check_choice, check_positive, check_range
 from .unsteady import UNSTEADY_LIFT_MODELS
 
 __all__ = [
+    "HYDRO_MODEL_CHOICES",
     "AirParams",
     "CraftParams",
     "FoilParams",
@@ -503,6 +506,10 @@ _FOIL_Z = 6.2  # CG 4.3 m above calm water + 1.9 m submergence (physics.md 1.4)
 _KEEL_Z = 2.0
 
 
+HYDRO_MODEL_CHOICES = ("lift_lag_chords", "unsteady_lift", "downwash_delay", "wave_inertia")
+"""The :class:`HydroParams` options that choose the foil model; the others describe the craft's foils."""
+
+
 def hydro_record(hydro: HydroParams) -> dict[str, Any]:
     """Every option of ``hydro`` by name (SI; bools, floats and strings: JSON as it is)."""
     return {f.name: getattr(hydro, f.name) for f in fields(HydroParams)}
@@ -525,8 +532,18 @@ def with_hydro(params: CraftParams, hydro: Mapping[str, Any] | None, *, what: st
         raise ValueError(f"{what}: unknown HydroParams options {unknown} (known: {', '.join(known)})")
     if not hydro:
         return params
+    values = {}
+    for k, v in hydro.items():  # plain Python values, so a record is JSON as it is
+        kind = type(getattr(params.hydro, k))
+        if kind is bool and isinstance(v, np.bool_):
+            v = bool(v)
+        elif kind is float and isinstance(v, (bool, np.bool_)):
+            raise ValueError(f"{what}: HydroParams.{k} must be a number, got {v!r}")
+        elif kind is float and isinstance(v, (int, float, np.integer, np.floating)):
+            v = float(v)
+        values[k] = v
     try:
-        return replace(params, hydro=replace(params.hydro, **dict(hydro)))
+        return replace(params, hydro=replace(params.hydro, **values))
     except (ValueError, TypeError) as exc:
         raise ValueError(f"{what}: {exc}") from None
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 from typing import Any
 
 import gymnasium as gym
@@ -207,7 +208,7 @@ class HydrofoilEnv(gym.Env):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
         self.render_mode = render_mode
-        self._kwargs = dict(kwargs)
+        self._kwargs = copy.deepcopy(kwargs)  # a caller's later edit of a dict kwarg must not reach a pickle
         self.config = make_config(**kwargs)
         self.metadata = {**self.metadata, "render_fps": int(round(self.config.agent_hz))}
         self._batch = Batch(self.config, 1)

@@ -47,7 +47,7 @@ from numba import njit
 
 from ..caches import IdentityMemo, register
 from ..craft.actuators import servo_saturated
-from ..craft.dynamics import _FAST_ROW_MIN, LineSet, derivative_inline, hold_context, line_scratch, point_lines
+from ..craft.dynamics import _FAST_ROW_MIN, LineSet, derivative_kernel, hold_context, line_scratch, point_lines
 from ..craft.layout import (
     A_BROACH_COUNT,
     A_BROACH_NOW,
@@ -199,7 +199,7 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
     ctx = np.zeros(N_CTX)
     ctx[CTX_KMAX] = ln[LN_NOW][CTX_KMAX]  # k_max of the rows' sampler
     h = 0.5 * dt
-    # one call site for the (inlined) derivative, so numba compiles its body once: stages 0-3, stage 0
+    # one call site for the derivative kernel (one compiled body, called): stages 0-3, stage 0
     # again if a flag changed, (held sea, recording) stage 4 = the diagnostics at the step start with the
     # sea sampled, and (``final``, after the last step) stage 5 = the end-state evaluation
     for s in range(n_steps + 1):
@@ -239,7 +239,7 @@ def advance_one(model, sea, i, x, u, aux, t0, dt, n_steps, zb, rec_x, rec_aux, r
                 hs = held
                 ox = ks[stage]
                 od = diag
-            derivative_inline(model, sea, i, ts, xs, u, aux, zb, ox, work, od, full, hs, hold, ctx, lines, ln,
+            derivative_kernel(model, sea, i, ts, xs, u, aux, zb, ox, work, od, full, hs, hold, ctx, lines, ln,
                               use_lines)
             if stage == 5:
                 break

@@ -96,6 +96,26 @@ def test_resume_continues_step_count(tmp_path):
     assert json.loads(Path(run, "config.json").read_text())["timesteps"] == 384
 
 
+def test_resume_keeps_the_foil_model_the_run_was_trained_in(tmp_path):
+    """A run saved before metadata format 2 resumes in its own physics, not in today's default foil model."""
+    from baselines.policy_io import HYDRO_BEFORE_FORMAT_2, read_policy_info
+    from hydrofoil_env.envs.mdp import make_config
+
+    run = _train(tmp_path / "run", timesteps=128)
+    path = Path(run, "config.json")
+    cfg = json.loads(path.read_text())
+    assert "hydro" not in cfg["env_kwargs"] and cfg["policy"]["format"] == 2
+    cfg["policy"] = {**cfg["policy"], "format": 1,
+                     "env": {k: v for k, v in cfg["policy"]["env"].items() if k != "hydro"}}  # as before format 2
+    path.write_text(json.dumps(cfg))
+    assert main(["--resume", str(run), "--timesteps", "192", "--no-progress-bar"]) == 0
+    cfg = json.loads(path.read_text())
+    assert cfg["env_kwargs"]["hydro"] == HYDRO_BEFORE_FORMAT_2
+    flown = make_config(**{k: tuple(v) if isinstance(v, list) else v for k, v in cfg["env_kwargs"].items()}).hydro
+    info = read_policy_info(os.path.join(run, "checkpoint.zip"))
+    assert info.env["hydro"] == flown and not flown["downwash_delay"] and not flown["wave_inertia"]
+
+
 @pytest.mark.parametrize("algo", ["sac", "td3"])
 def test_off_policy_runs_and_resumes_with_replay_buffer(tmp_path, algo):
     out = tmp_path / "run"

@@ -115,11 +115,69 @@ def test_format_1_models_fly_the_foil_model_of_their_time(tmp_path):
         warnings.simplefilter("error")
         assert policy_io.check_env(info, gym.make("hydrofoil_env/Seakeeping-v0", **info.env_kwargs)) == []
     new = {**old, "format": 2}  # format 2 must say
-    with pytest.raises(PolicyFileError, match="must record the env's 'hydro' options"):
+    with pytest.raises(PolicyFileError, match=r"must record every 'hydro' option; missing \(all\)"):
         read_policy_info(_save(tmp_path / "new.zip", new))
-    bad = {**meta, "env": {**meta["env"], "hydro": {"wave_inertia": "yes"}}}
+    bad = {**meta, "env": {**meta["env"], "hydro": {**meta["env"]["hydro"], "wave_inertia": "yes"}}}
     with pytest.raises(PolicyFileError, match="wave_inertia must be True or False"):
         read_policy_info(_save(tmp_path / "bad.zip", bad))
+
+
+def _old(meta):
+    """``meta`` as format 1 wrote it (no ``hydro``)."""
+    return {**meta, "format": 1, "env": {k: v for k, v in meta["env"].items() if k != "hydro"}}
+
+
+def test_format_1_craft_file_flies_the_keys_it_sets(tmp_path):
+    """A format-1 model on a craft file that set downwash_delay flew it; a key the file lacks was off then."""
+    from hydrofoil_env.craft.craft_file import shipped_craft_path
+
+    text = shipped_craft_path("ref70").read_text(encoding="utf-8")
+    line = next(ln for ln in text.splitlines() if ln.startswith("wave_inertia"))
+    craft = tmp_path / "no_inertia_key.toml"
+    craft.write_text(text.replace(line + "\n", ""), encoding="utf-8")
+    meta = make_metadata(algo="ppo", env_kwargs={**TRAINED_AS, "craft": str(craft)})
+    info = read_policy_info(_save(tmp_path / "old.zip", _old(meta)))
+    assert info.env["hydro"]["downwash_delay"] is True and info.env["hydro"]["wave_inertia"] is False
+    assert policy_io.format1_hydro(str(craft)) == {"wave_inertia": False}
+    assert policy_io.format1_hydro("ref70") == HYDRO_BEFORE_FORMAT_2
+    partial = {**meta, "env": {**meta["env"], "hydro": {"wave_inertia": False}}}
+    with pytest.raises(PolicyFileError, match="must record every 'hydro' option; missing cl_max"):
+        read_policy_info(_save(tmp_path / "partial.zip", partial))
+
+
+def test_another_craft_keeps_its_own_foils(tmp_path):
+    """On another --craft only the options that choose the foil model come from the model."""
+    info = read_policy_info(_save(tmp_path / "old.zip", _old(make_metadata(algo="ppo", env_kwargs=TRAINED_AS))))
+    assert policy_io.model_hydro(info, None) == HYDRO_FORMAT_1 == policy_io.model_hydro(info, "ref70")
+    assert policy_io.model_hydro(info, "ref70_canard") == {"lift_lag_chords": 0.0, "unsteady_lift": "quasi_steady",
+                                                            **HYDRO_BEFORE_FORMAT_2}
+    canard = make_metadata(algo="ppo", env_kwargs={**TRAINED_AS, "craft": "ref70_canard"})
+    with pytest.warns(LegacyPolicyWarning, match="canard's own 11 m station"):
+        read_policy_info(_save(tmp_path / "canard.zip", _old(canard)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        read_policy_info(_save(tmp_path / "canard2.zip", canard))  # format 2: flown as recorded, no warning
+
+
+def test_hydrofoil_eval_hydro_adds_to_the_models_and_is_checked_on_the_craft(tmp_path, capsys):
+    old = _save(tmp_path / "old.zip", _old(make_metadata(algo="ppo", env_kwargs=TRAINED_AS)))
+    args = cli_eval.build_parser().parse_args(["--controller", old, "--sea", "calm", "--duration-s", "5",
+                                               "--hydro", "cl_max=0.95"])
+    with pytest.warns(PolicyEnvMismatchWarning, match="hydro.cl_max: model 0.9, env 0.95"):
+        cli_eval._validate(args)
+    assert args.hydro == {**HYDRO_FORMAT_1, "cl_max": 0.95}
+    (kw,) = cli_eval._grid(args)
+    assert kw["hydro"] == args.hydro
+    from hydrofoil_env.craft.craft_file import shipped_craft_path
+
+    text = shipped_craft_path("ref70").read_text(encoding="utf-8")
+    lag = tmp_path / "lag.toml"
+    lag.write_text(text.replace("lift_lag_chords = 0.0", "lift_lag_chords = 2.0").replace(
+        'unsteady_lift = "quasi_steady"', 'unsteady_lift = "lag"'), encoding="utf-8")
+    with pytest.raises(SystemExit) as exc:
+        cli_eval.main(["--craft", str(lag), "--hydro", "unsteady_lift=sears", "--duration-s", "5", "--no-progress"])
+    assert exc.value.code == 2 and "--hydro: HydroParams.unsteady_lift='sears' replaces the lag" in (
+        capsys.readouterr().err)
 
 
 @pytest.mark.parametrize("folder", ["ppo_residual_ss345", "ppo_residual_mirror_ss2345", "sac_residual_ss2345",

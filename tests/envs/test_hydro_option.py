@@ -75,3 +75,17 @@ def test_foil_terms_label():
     assert foil_terms(build_model(dataclasses.replace(ref70(), hydro=HydroParams(**OFF)))) == "quasi_steady"
     sears = HydroParams(unsteady_lift="theodorsen_sears", downwash_delay=False, wave_inertia=True)
     assert foil_terms(build_model(dataclasses.replace(ref70(), hydro=sears))) == "theodorsen_sears+wave_inertia"
+
+
+def test_a_pickled_env_keeps_the_options_it_was_made_with():
+    """The env copies its kwargs: a caller editing its dict afterwards changes neither the env nor a pickle of it."""
+    import pickle
+
+    from hydrofoil_env.envs.hydrofoil import HydrofoilEnv
+
+    opts = dict(OFF)
+    env = HydrofoilEnv(hydro=opts)
+    opts["wave_inertia"] = True
+    back = pickle.loads(pickle.dumps(env))
+    for e in (env, back):
+        assert e.config.hydro["wave_inertia"] is False and e._batch.model.scal[P_WAVE_INERTIA] == 0.0
