@@ -130,7 +130,7 @@ def make_cells(*, model: str | None, sea_states: Iterable[int | str], headings: 
     given = {"dt": dt, "n_components": n_components, "sea_sampling": sea_sampling,
              "sea_ramp_s": None if sea_ramp_s is None else float(sea_ramp_s)}
     fly.update({k: v for k, v in given.items() if v is not None})
-    if "model" in controllers and craft is not None:  # another craft keeps its own foil properties
+    if "model" in controllers:  # another craft (None: REF-70) keeps its own foil properties
         from baselines.policy_io import model_hydro
 
         fly["hydro"] = model_hydro(info, craft)
@@ -145,8 +145,7 @@ def make_cells(*, model: str | None, sea_states: Iterable[int | str], headings: 
         flown = {"control": settings["sb3_control"], "residual_scale": settings["residual_scale"],
                  "physics_dt": fly["dt"], "agent_hz": 1.0 / fly["control_dt"], "n_components": fly["n_components"],
                  "sea_sampling": fly["sea_sampling"], "acs_tuning": settings["acs_tuning"], "hydro": fly["hydro"]}
-        if craft_cell:
-            flown["craft"] = craft_cell["craft"]
+        flown["craft"] = craft_cell["craft"] if craft_cell else "ref70"
         warn_mismatch(info, flown, where="evaluator")
     cells = []
     for ss in states:

@@ -490,13 +490,16 @@ def _resume_config(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
 
 def _run_hydro(config: dict[str, Any]) -> dict[str, Any]:
     """The foil-model options a run's checkpoints were trained with (its metadata's; format 1 / none: the old ones)."""
-    from baselines.policy_io import format1_hydro
+    from baselines.policy_io import HYDRO_BEFORE_FORMAT_2, format1_hydro
 
-    meta = config.get("policy") or {}
-    env = meta.get("env") or {}
-    if meta.get("format", 1) >= 2 and isinstance(env.get("hydro"), dict):
+    meta = config.get("policy")
+    if not isinstance(meta, dict):  # a pre-metadata run: the defaults of its time
+        return dict(HYDRO_BEFORE_FORMAT_2)
+    env = meta.get("env") if isinstance(meta.get("env"), dict) else {}
+    if meta.get("format") != 1 and isinstance(env.get("hydro"), dict):
         return dict(env["hydro"])
-    return format1_hydro(config["env_kwargs"].get("craft", "ref70"))
+    cf = meta.get("craft_file") if isinstance(meta.get("craft_file"), dict) else {}
+    return format1_hydro(env.get("craft", config["env_kwargs"].get("craft", "ref70")), cf.get("sha256"))
 
 
 if __name__ == "__main__":

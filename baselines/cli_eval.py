@@ -194,8 +194,7 @@ def _flown(args: argparse.Namespace) -> dict[str, Any]:
     flown = {"control": args.sb3_control, "residual_scale": args.residual_scale, "physics_dt": args.dt,
              "agent_hz": 1.0 / args.control_dt_s, "n_components": args.n_components,
              "sea_sampling": args.sea_sampling, "acs_tuning": args.acs_tuning}
-    if getattr(args, "craft", None) is not None:
-        flown["craft"] = args.craft
+    flown["craft"] = args.craft if getattr(args, "craft", None) is not None else "ref70"  # what the grid flies
     craft = getattr(args, "craft_params", None) or resolve_craft_arg(getattr(args, "craft", None)) or ref70()
     flown["hydro"] = hydro_record(with_hydro(craft, args.hydro).hydro)
     return flown

@@ -98,6 +98,7 @@ __all__ = [
     "make_metadata",
     "model_hydro",
     "read_policy_info",
+    "same_craft",
     "warn_mismatch",
 ]
 
@@ -114,21 +115,31 @@ FLY_KEYS = ("control", "residual_scale", "physics_dt", "agent_hz", "n_components
 HYDRO_BEFORE_FORMAT_2: dict[str, Any] = {"downwash_delay": False, "wave_inertia": False}
 """The foil-model options of every model saved before metadata format 2 (the defaults of their time)."""
 
-def format1_hydro(craft: object) -> dict[str, Any]:
+def format1_hydro(craft: object, sha256: str | None = None) -> dict[str, Any]:
     """The ``hydro`` overrides a model saved before metadata format 2 was trained with, for its ``craft``.
 
-    :data:`HYDRO_BEFORE_FORMAT_2` for a shipped craft name; for a craft file, only those of its
-    keys the file's ``[hydro]`` table does not set (a file that sets one flew it as it said).
+    :data:`HYDRO_BEFORE_FORMAT_2` for a shipped craft (its name or its data file: those files set
+    both keys false then); for a craft file, only those of its keys the file's ``[hydro]`` table
+    does not set (a file that sets one flew it as it said). A file that is gone, unreadable or no
+    longer the one trained on (``sha256`` recorded and different) gives the old defaults.
     """
     if not isinstance(craft, (str, os.PathLike)) or str(craft) in ("ref70", "ref70_canard"):
         return dict(HYDRO_BEFORE_FORMAT_2)
     import tomllib
 
+    from hydrofoil_env.craft.craft_file import SHIPPED, shipped_craft_path
+
+    path = os.path.realpath(os.path.expanduser(os.fspath(craft)))
+    if any(path == os.path.realpath(shipped_craft_path(name)) for name in SHIPPED):
+        return dict(HYDRO_BEFORE_FORMAT_2)
     try:
-        with open(os.path.expanduser(os.fspath(craft)), "rb") as f:
-            table = tomllib.load(f).get("hydro", {})
-    except (OSError, tomllib.TOMLDecodeError):
+        with open(path, "rb") as f:
+            raw = f.read()
+        table = tomllib.loads(raw.decode("utf-8")).get("hydro", {})
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
         return dict(HYDRO_BEFORE_FORMAT_2)  # the env's own check names the file's problem
+    if not isinstance(table, dict) or sha256 is not None and hashlib.sha256(raw).hexdigest() != sha256:
+        return dict(HYDRO_BEFORE_FORMAT_2)
     return {k: v for k, v in HYDRO_BEFORE_FORMAT_2.items() if k not in table}
 
 
@@ -330,7 +341,9 @@ def _check_metadata(meta: Any, where: str) -> dict[str, Any]:
                               f"actions; the env has {N_OBS} and {len(ACTION_NAMES)}")
     env = meta.get("env")
     if fmt == 1 and isinstance(env, dict) and "hydro" not in env:
-        env = {**env, "hydro": format1_hydro(env.get("craft", "ref70"))}
+        cf = meta.get("craft_file")
+        env = {**env, "hydro": format1_hydro(env.get("craft", "ref70"),
+                                             cf.get("sha256") if isinstance(cf, dict) else None)}
     if fmt >= 2 and isinstance(env, dict):
         from hydrofoil_env.craft.params import HydroParams, hydro_record
 
@@ -560,7 +573,7 @@ def load_policy(path: str | os.PathLike) -> tuple[Any, dict[str, Any]]:
 
 
 def model_hydro(info: PolicyInfo, craft: str | os.PathLike | None) -> dict[str, Any] | None:
-    """The foil-model options to fly the model of ``info`` with on ``craft`` (a ``--craft`` value, None: its own).
+    """The foil-model options to fly the model of ``info`` with on ``craft`` (a ``--craft`` value; None: REF-70).
 
     Its full ``hydro`` record on the craft it was trained on; on another craft only the options
     that choose the foil model (:data:`~hydrofoil_env.craft.params.HYDRO_MODEL_CHOICES`), so the
@@ -569,17 +582,19 @@ def model_hydro(info: PolicyInfo, craft: str | os.PathLike | None) -> dict[str, 
     from hydrofoil_env.craft.params import HYDRO_MODEL_CHOICES
 
     hydro = info.env.get("hydro")
-    if hydro is None or craft is None or _same_craft(info.env.get("craft"), craft):
-        return None if hydro is None else dict(hydro)
+    if hydro is None:
+        return None
+    if same_craft(info.env.get("craft"), craft):
+        return dict(hydro)
     return {k: hydro[k] for k in HYDRO_MODEL_CHOICES if k in hydro}
 
 
-def _same_craft(a: object, b: object) -> bool:
-    if a is None or b is None:
-        return a is b
+def same_craft(a: object, b: object) -> bool:
+    """Whether two ``craft`` values (None: ``"ref70"``, the default of every face) name the same craft."""
     def norm(c: object) -> str:
-        c = os.fspath(c)
-        return c if c in ("ref70", "ref70_canard") else os.path.abspath(os.path.expanduser(c))
+        c = "ref70" if c is None else os.fspath(c)
+        return c if c in ("ref70", "ref70_canard") else os.path.realpath(os.path.expanduser(c))
+
     return norm(a) == norm(b)
 
 

@@ -580,9 +580,9 @@ def _derivative(model, sea, i, t, x, u, aux, zeta_bound, xdot, work, diag, full,
 
 
 derivative_kernel = njit(cache=True, nogil=True)(_derivative)
-"""Compiled :func:`_derivative`, called (not inlined) by the core's RK4 loop and :func:`derivative`: 4.7 s
-less cold compile (40.2 -> 35.4 s to the env's first step), no measured cost in a wave sea, 8 % in calm
-water (README, "Unsteady foil terms"); bit-identical results."""
+"""Compiled :func:`_derivative`, called (not inlined) by the core's RK4 loop and :func:`derivative`: about 5 s
+less cold compile (40.4 / 39.9 -> 35.7 / 35.1 s to the env's first step), no measured cost in a wave sea, 8 % in
+calm water (README, "Unsteady foil terms"); bit-identical results."""
 
 
 @njit(cache=True, nogil=True)

@@ -506,6 +506,8 @@ _FOIL_Z = 6.2  # CG 4.3 m above calm water + 1.9 m submergence (physics.md 1.4)
 _KEEL_Z = 2.0
 
 
+_HYDRO_DEFAULTS = HydroParams()
+
 HYDRO_MODEL_CHOICES = ("lift_lag_chords", "unsteady_lift", "downwash_delay", "wave_inertia")
 """The :class:`HydroParams` options that choose the foil model; the others describe the craft's foils."""
 
@@ -532,20 +534,27 @@ def with_hydro(params: CraftParams, hydro: Mapping[str, Any] | None, *, what: st
         raise ValueError(f"{what}: unknown HydroParams options {unknown} (known: {', '.join(known)})")
     if not hydro:
         return params
-    values = {}
-    for k, v in hydro.items():  # plain Python values, so a record is JSON as it is
-        kind = type(getattr(params.hydro, k))
-        if kind is bool and isinstance(v, np.bool_):
-            v = bool(v)
-        elif kind is float and isinstance(v, (bool, np.bool_)):
-            raise ValueError(f"{what}: HydroParams.{k} must be a number, got {v!r}")
-        elif kind is float and isinstance(v, (int, float, np.integer, np.floating)):
-            v = float(v)
-        values[k] = v
     try:
+        values = {k: _hydro_value(k, v, what) for k, v in hydro.items()}
         return replace(params, hydro=replace(params.hydro, **values))
-    except (ValueError, TypeError) as exc:
-        raise ValueError(f"{what}: {exc}") from None
+    except (ValueError, TypeError, OverflowError) as exc:
+        msg = str(exc)
+        raise ValueError(msg if msg.startswith(what) else f"{what}: {msg}") from None
+
+
+def _hydro_value(key: str, v: Any, what: str) -> Any:
+    """``v`` as a plain Python value of option ``key``'s type (a record is then JSON as it is)."""
+    kind = type(getattr(_HYDRO_DEFAULTS, key))
+    if kind is bool:
+        return bool(v) if isinstance(v, np.bool_) else v  # anything else: HydroParams says what it must be
+    if kind is float:
+        if isinstance(v, (bool, np.bool_, str, bytes)) or np.ndim(v) != 0 or not np.isrealobj(v):
+            raise ValueError(f"{what}: HydroParams.{key} must be a number, got {v!r}")
+        try:
+            return float(v)
+        except OverflowError:
+            raise ValueError(f"{what}: HydroParams.{key} must be a finite number, got {v!r}") from None
+    return v
 
 
 def ref70(**overrides: object) -> CraftParams:

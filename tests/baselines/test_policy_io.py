@@ -145,6 +145,83 @@ def test_format_1_craft_file_flies_the_keys_it_sets(tmp_path):
         read_policy_info(_save(tmp_path / "partial.zip", partial))
 
 
+def test_format_1_shipped_or_changed_craft_files_read_as_the_old_defaults(tmp_path):
+    """The shipped data files set both keys false then (true now); a file edited since says nothing of then."""
+    from hydrofoil_env.craft.craft_file import shipped_craft_path
+
+    shipped = str(shipped_craft_path("ref70"))
+    assert policy_io.format1_hydro(shipped) == HYDRO_BEFORE_FORMAT_2
+    own = tmp_path / "own.toml"
+    own.write_text(shipped_craft_path("ref70").read_text(encoding="utf-8"), encoding="utf-8")
+    assert policy_io.format1_hydro(str(own)) == {}  # sets both keys: flown as it says
+    assert policy_io.format1_hydro(str(own), sha256="0" * 64) == HYDRO_BEFORE_FORMAT_2  # not the file trained on
+    bad = tmp_path / "bad.toml"
+    bad.write_text("hydro = 3\n", encoding="utf-8")
+    assert policy_io.format1_hydro(str(bad)) == HYDRO_BEFORE_FORMAT_2
+
+
+def _craft_file(tmp_path, name, **replace):
+    """The shipped REF-70 file with ``key = value`` lines replaced."""
+    from hydrofoil_env.craft.craft_file import shipped_craft_path
+
+    lines = shipped_craft_path("ref70").read_text(encoding="utf-8").splitlines()
+    for key, value in replace.items():
+        lines = [f"{key} = {value}" if ln.split("=")[0].strip() == key else ln for ln in lines]
+    path = tmp_path / name
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return str(path)
+
+
+def test_a_craft_file_model_flown_on_ref70_keeps_ref70s_foils(tmp_path):
+    """No --craft flies REF-70: only the options that choose the foil model come from a craft-file model."""
+    from agents import benchmark
+
+    grippy = _craft_file(tmp_path, "grippy.toml", cl_max="1.2")
+    path = _save(tmp_path / "m.zip", make_metadata(algo="ppo", env_kwargs={**TRAINED_AS, "craft": grippy}))
+    info = read_policy_info(path)
+    assert info.env["hydro"]["cl_max"] == 1.2
+    assert policy_io.model_hydro(info, grippy)["cl_max"] == 1.2
+    assert "cl_max" not in policy_io.model_hydro(info, None) and "cl_max" not in policy_io.model_hydro(info, "ref70")
+    grid = dict(sea_states=[3], headings=[0], n_seeds=1, duration_s=20, warmup_s=5, controllers=["acs", "model"])
+    with pytest.warns(PolicyEnvMismatchWarning, match="craft: model"):
+        cells = benchmark.make_cells(model=path, **grid)
+    assert [c["hydro"]["cl_max"] for c in cells] == [0.9, 0.9]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", PolicyEnvMismatchWarning)
+        cells = benchmark.make_cells(model=path, craft=grippy, **grid)
+    assert [c["hydro"]["cl_max"] for c in cells] == [1.2, 1.2]
+    args = cli_eval.build_parser().parse_args(["--controller", path, "--sea", "calm", "--duration-s", "5"])
+    with pytest.warns(PolicyEnvMismatchWarning, match="craft: model"):
+        cli_eval._validate(args)
+    assert "cl_max" not in args.hydro
+
+
+def test_hydro_option_parsing():
+    from hydrofoil_env.cli.options import parse_hydro_arg
+
+    args = cli_eval.build_parser().parse_args(["--hydro", "cl_max=1.0", "--hydro", "wave_inertia=false"])
+    assert parse_hydro_arg(args.hydro) == {"cl_max": 1.0, "wave_inertia": False}  # repeats accumulate
+    for bad, msg in ((["cl_max=1", "cl_max=2"], "cl_max is given twice"), (["cl_max"], "KEY=VALUE"),
+                     (["wave_inertia=1"], "wave_inertia must be true or false"), (["nope=1"], "unknown"),
+                     (["cl_max=x"], "cl_max must be a number")):
+        with pytest.raises(ValueError, match=msg):
+            parse_hydro_arg(bad)
+
+
+def test_hydro_values_are_plain_and_checked():
+    import numpy as np
+
+    from hydrofoil_env.craft.params import hydro_record, with_hydro
+
+    rec = hydro_record(with_hydro(ref70(), {"cl_max": np.float32(0.95), "wave_inertia": np.bool_(False),
+                                           "downwash": 0}).hydro)
+    json.dumps(rec)  # plain Python values
+    assert type(rec["cl_max"]) is float and type(rec["downwash"]) is float and rec["wave_inertia"] is False
+    for bad in ({"cl_max": True}, {"cl_max": "0.8"}, {"cl_max": 10**400}, {"cl_max": np.ones(2)}):
+        with pytest.raises(ValueError, match="hydro: HydroParams.cl_max must be a"):
+            with_hydro(ref70(), bad)
+
+
 def test_another_craft_keeps_its_own_foils(tmp_path):
     """On another --craft only the options that choose the foil model come from the model."""
     info = read_policy_info(_save(tmp_path / "old.zip", _old(make_metadata(algo="ppo", env_kwargs=TRAINED_AS))))
