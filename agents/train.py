@@ -489,17 +489,11 @@ def _resume_config(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
 
 
 def _run_hydro(config: dict[str, Any]) -> dict[str, Any]:
-    """The foil-model options a run's checkpoints were trained with (its metadata's; format 1 / none: the old ones)."""
-    from baselines.policy_io import HYDRO_BEFORE_FORMAT_2, format1_hydro
+    """The foil-model options a run's checkpoints were trained with (its metadata's; none: the old defaults)."""
+    from baselines.policy_io import HYDRO_BEFORE_FORMAT_2, recorded_hydro
 
     meta = config.get("policy")
-    if not isinstance(meta, dict):  # a pre-metadata run: the defaults of its time
-        return dict(HYDRO_BEFORE_FORMAT_2)
-    env = meta.get("env") if isinstance(meta.get("env"), dict) else {}
-    if meta.get("format") != 1 and isinstance(env.get("hydro"), dict):
-        return dict(env["hydro"])
-    cf = meta.get("craft_file") if isinstance(meta.get("craft_file"), dict) else {}
-    return format1_hydro(env.get("craft", config["env_kwargs"].get("craft", "ref70")), cf.get("sha256"))
+    return recorded_hydro(meta) if isinstance(meta, dict) else dict(HYDRO_BEFORE_FORMAT_2)
 
 
 if __name__ == "__main__":

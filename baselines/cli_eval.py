@@ -172,10 +172,10 @@ def resolve_model_settings(args: argparse.Namespace) -> Any:
         info = read_policy_info(args.controller)
         known = info.evaluate_kwargs()
         known["control_dt_s"] = known.pop("control_dt", None)
-    if getattr(args, "hydro", None) is not None and known.get("hydro") is not None:  # on top of the model's
-        args.hydro = {**model_hydro(info, getattr(args, "craft", None)), **args.hydro}
-    elif known.get("hydro") is not None:
+    if known.get("hydro") is not None:  # the model's, on the craft flown; a given --hydro on top of them
         known["hydro"] = model_hydro(info, getattr(args, "craft", None))
+        if getattr(args, "hydro", None) is not None:
+            args.hydro = {**known["hydro"], **args.hydro}
     for key, default in EVAL_DEFAULTS.items():
         if getattr(args, key, None) is None:
             setattr(args, key, known.get(key) if known.get(key) is not None else default)

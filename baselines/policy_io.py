@@ -98,6 +98,7 @@ __all__ = [
     "make_metadata",
     "model_hydro",
     "read_policy_info",
+    "recorded_hydro",
     "same_craft",
     "warn_mismatch",
 ]
@@ -123,11 +124,12 @@ def format1_hydro(craft: object, sha256: str | None = None) -> dict[str, Any]:
     does not set (a file that sets one flew it as it said). A file that is gone, unreadable or no
     longer the one trained on (``sha256`` recorded and different) gives the old defaults.
     """
-    if not isinstance(craft, (str, os.PathLike)) or str(craft) in ("ref70", "ref70_canard"):
-        return dict(HYDRO_BEFORE_FORMAT_2)
     import tomllib
 
     from hydrofoil_env.craft.craft_file import SHIPPED, shipped_craft_path
+
+    if not isinstance(craft, (str, os.PathLike)) or str(craft) in SHIPPED:
+        return dict(HYDRO_BEFORE_FORMAT_2)
 
     path = os.path.realpath(os.path.expanduser(os.fspath(craft)))
     if any(path == os.path.realpath(shipped_craft_path(name)) for name in SHIPPED):
@@ -141,6 +143,19 @@ def format1_hydro(craft: object, sha256: str | None = None) -> dict[str, Any]:
     if not isinstance(table, dict) or sha256 is not None and hashlib.sha256(raw).hexdigest() != sha256:
         return dict(HYDRO_BEFORE_FORMAT_2)
     return {k: v for k, v in HYDRO_BEFORE_FORMAT_2.items() if k not in table}
+
+
+def recorded_hydro(meta: Mapping[str, Any]) -> dict[str, Any]:
+    """The foil-model options a policy metadata object says its model was trained with.
+
+    Format 2: its ``env.hydro``; format 1: :func:`format1_hydro` of its craft (and the craft file's
+    recorded SHA-256).
+    """
+    env = meta.get("env") if isinstance(meta.get("env"), dict) else {}
+    if meta.get("format") != 1 and isinstance(env.get("hydro"), dict):
+        return dict(env["hydro"])
+    cf = meta.get("craft_file") if isinstance(meta.get("craft_file"), dict) else {}
+    return format1_hydro(env.get("craft", "ref70"), cf.get("sha256"))
 
 
 LEGACY_FALLBACK: dict[str, Any] = {"residual_scale": 0.25, "physics_dt": 0.01, "agent_hz": 20.0, "n_components": 200,
@@ -341,9 +356,7 @@ def _check_metadata(meta: Any, where: str) -> dict[str, Any]:
                               f"actions; the env has {N_OBS} and {len(ACTION_NAMES)}")
     env = meta.get("env")
     if fmt == 1 and isinstance(env, dict) and "hydro" not in env:
-        cf = meta.get("craft_file")
-        env = {**env, "hydro": format1_hydro(env.get("craft", "ref70"),
-                                             cf.get("sha256") if isinstance(cf, dict) else None)}
+        env = {**env, "hydro": recorded_hydro(meta)}
     if fmt >= 2 and isinstance(env, dict):
         from hydrofoil_env.craft.params import HydroParams, hydro_record
 
@@ -591,9 +604,11 @@ def model_hydro(info: PolicyInfo, craft: str | os.PathLike | None) -> dict[str, 
 
 def same_craft(a: object, b: object) -> bool:
     """Whether two ``craft`` values (None: ``"ref70"``, the default of every face) name the same craft."""
+    from hydrofoil_env.craft.craft_file import SHIPPED
+
     def norm(c: object) -> str:
         c = "ref70" if c is None else os.fspath(c)
-        return c if c in ("ref70", "ref70_canard") else os.path.realpath(os.path.expanduser(c))
+        return c if c in SHIPPED else os.path.realpath(os.path.expanduser(c))
 
     return norm(a) == norm(b)
 

@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import NoReturn
 
 from ..craft.craft_file import SHIPPED, CraftFileError, resolve_craft
-from ..craft.params import CraftParams, HydroParams, hydro_record, ref70, with_hydro
+from ..craft.params import CraftParams, check_hydro_keys, hydro_option_type, ref70, with_hydro
 from ..envs.config import _LIMITS, SPEED_KN_RANGE
 from ..validation import check_range
 
@@ -178,7 +178,6 @@ def parse_hydro_arg(values: list[str] | None, *, flag: str = "--hydro") -> dict[
     """
     if values is None:
         return None
-    defaults = HydroParams()
     out: dict[str, object] = {}
     for item in values:
         key, sep, text = str(item).partition("=")
@@ -186,9 +185,8 @@ def parse_hydro_arg(values: list[str] | None, *, flag: str = "--hydro") -> dict[
             raise ValueError(f"{flag} takes KEY=VALUE items, got {item!r}")
         if key in out:
             raise ValueError(f"{flag}: {key} is given twice")
-        if key not in hydro_record(defaults):
-            with_hydro(ref70(), {key: text}, what=flag)  # raises, listing the known options
-        kind = type(getattr(defaults, key))
+        check_hydro_keys([key], what=flag)
+        kind = hydro_option_type(key)
         if kind is bool:
             if text.lower() not in ("true", "false"):
                 raise ValueError(f"{flag}: {key} must be true or false, got {text!r}")

@@ -43,6 +43,8 @@ __all__ = [
     "SensorParams",
     "ServoParams",
     "StrutParams",
+    "check_hydro_keys",
+    "hydro_option_type",
     "hydro_record",
     "ref70",
     "ref70_canard",
@@ -528,10 +530,7 @@ def with_hydro(params: CraftParams, hydro: Mapping[str, Any] | None, *, what: st
     if not isinstance(hydro, Mapping):
         raise ValueError(f"{what} must be a mapping of HydroParams options (e.g. {{'wave_inertia': False}}), "
                          f"got {hydro!r}")
-    known = [f.name for f in fields(HydroParams)]
-    unknown = sorted(str(k) for k in hydro if k not in known)
-    if unknown:
-        raise ValueError(f"{what}: unknown HydroParams options {unknown} (known: {', '.join(known)})")
+    check_hydro_keys(hydro, what=what)
     if not hydro:
         return params
     try:
@@ -542,9 +541,22 @@ def with_hydro(params: CraftParams, hydro: Mapping[str, Any] | None, *, what: st
         raise ValueError(msg if msg.startswith(what) else f"{what}: {msg}") from None
 
 
+def check_hydro_keys(keys: Any, *, what: str = "hydro") -> None:
+    """Refuse option names that are not :class:`HydroParams` fields (ValueError naming ``what`` and them)."""
+    known = [f.name for f in fields(HydroParams)]
+    unknown = sorted(str(k) for k in keys if k not in known)
+    if unknown:
+        raise ValueError(f"{what}: unknown HydroParams options {unknown} (known: {', '.join(known)})")
+
+
+def hydro_option_type(key: str) -> type:
+    """The type of :class:`HydroParams` option ``key``: ``bool``, ``float`` or ``str`` (a known field name)."""
+    return type(getattr(_HYDRO_DEFAULTS, key))
+
+
 def _hydro_value(key: str, v: Any, what: str) -> Any:
     """``v`` as a plain Python value of option ``key``'s type (a record is then JSON as it is)."""
-    kind = type(getattr(_HYDRO_DEFAULTS, key))
+    kind = hydro_option_type(key)
     if kind is bool:
         return bool(v) if isinstance(v, np.bool_) else v  # anything else: HydroParams says what it must be
     if kind is float:

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from ..constants import DEG, deg_to_rad, ft_to_m, kn_to_mps
-from ..craft.params import CraftParams, hydro_record, ref70, ref70_canard, with_hydro
+from ..craft.params import CraftParams, hydro_record, with_hydro
 from ..sea.core_view import SEA_RAMP_S
 from ..sea.factory import GENERATORS, make_spectrum_from_selectors
 from ..sea.spectra import SPECTRA, WaveSpectrum
@@ -26,9 +26,6 @@ env is made, :func:`hydrofoil_env.craft.craft_file.load_craft`) or a
 its sensor noise is the env's, as for the named ones (none, or :data:`SENSOR_NOISE_RMS` with
 ``sensor_noise=True``), and its sensor lag must be 0.
 """
-
-CRAFT_FACTORIES = {"ref70": ref70, "ref70_canard": ref70_canard}
-"""The parameters of each name of :data:`CRAFTS`."""
 
 ENV_COMPONENTS = 100
 """Default components of the env's spectral sea (the analysis tools and ``hydrofoil-eval`` use 200).
@@ -157,8 +154,7 @@ class EnvConfig:
     @property
     def craft_params(self) -> CraftParams:
         """The craft flown: its parameters with :attr:`hydro_overrides` applied (sensors as the craft's own)."""
-        base = self.craft if isinstance(self.craft, CraftParams) else CRAFT_FACTORIES[self.craft]()
-        return with_hydro(base, self.hydro_overrides)
+        return with_hydro(_craft_base(self.craft), self.hydro_overrides)
 
     @property
     def hydro(self) -> dict[str, Any]:
@@ -190,8 +186,7 @@ def make_config(*, sea: str = "spectral", spectrum: str = "neumann", sea_state: 
     check_choice("spectrum", spectrum, SPECTRA)
     check_choice("control", control, ("direct", "residual"))
     craft = _check_craft(craft)
-    base = craft if isinstance(craft, CraftParams) else CRAFT_FACTORIES[craft]()
-    with_hydro(base, hydro)  # validates, naming hydro
+    with_hydro(_craft_base(craft), hydro)  # validates, naming hydro
     hydro = dict(hydro or {})
     if not isinstance(sensor_noise, (bool, np.bool_)):
         raise ValueError(f"sensor_noise must be True or False, got {sensor_noise!r}")
@@ -229,6 +224,13 @@ def make_config(*, sea: str = "spectral", spectrum: str = "neumann", sea_state: 
                      sensor_noise=bool(sensor_noise), craft=craft, reward_weights=make_weights(reward_weights),
                      residual_scale=residual_scale, n_components=n_components, acs_tuning=acs_tuning,
                      sea_sampling=sea_sampling, sea_ramp_s=sea_ramp_s, hydro_overrides=hydro)
+
+
+def _craft_base(craft: str | CraftParams) -> CraftParams:
+    """The parameters of a checked ``craft`` (a name of :data:`CRAFTS` or the parameters as they are)."""
+    from ..craft.craft_file import resolve_craft
+
+    return resolve_craft(craft)
 
 
 def _check_craft(craft: object) -> str | CraftParams:
