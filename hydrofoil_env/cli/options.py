@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import NoReturn
 
 from ..craft.craft_file import SHIPPED, CraftFileError, resolve_craft
-from ..craft.params import CraftParams, check_hydro_keys, hydro_option_type, ref70, with_hydro
+from ..craft.params import CraftParams, check_hydro_keys, hydro_option_type
 from ..envs.config import _LIMITS, SPEED_KN_RANGE
 from ..validation import check_range
 
@@ -168,10 +168,11 @@ HYDRO_HELP = ("foil-model options replaced, as KEY=VALUE (HydroParams fields, SI
 
 
 def parse_hydro_arg(values: list[str] | None, *, flag: str = "--hydro") -> dict[str, object] | None:
-    """The ``hydro`` mapping of ``--hydro KEY=VALUE ...`` (None for None), validated on REF-70.
+    """The ``hydro`` mapping of ``--hydro KEY=VALUE ...`` (None for None): known keys, typed values.
 
     A value is read as the field's type: ``true`` / ``false`` for a switch, a number for a float,
-    the text for a string.
+    the text for a string. Ranges and combinations are the craft's to judge: check the mapping on
+    the craft flown (``with_hydro(craft, hydro, what=flag)``), as ``hydrofoil-eval`` does.
 
     Raises:
         ValueError: naming ``flag`` and the key: not ``KEY=VALUE``, an unknown option, a bad value.
@@ -198,5 +199,4 @@ def parse_hydro_arg(values: list[str] | None, *, flag: str = "--hydro") -> dict[
                 raise ValueError(f"{flag}: {key} must be a number, got {text!r}") from None
         else:
             out[key] = text
-    with_hydro(ref70(), out, what=flag)
     return out

@@ -255,6 +255,16 @@ def test_hydrofoil_eval_hydro_adds_to_the_models_and_is_checked_on_the_craft(tmp
         cli_eval.main(["--craft", str(lag), "--hydro", "unsteady_lift=sears", "--duration-s", "5", "--no-progress"])
     assert exc.value.code == 2 and "--hydro: HydroParams.unsteady_lift='sears' replaces the lag" in (
         capsys.readouterr().err)
+    # and what that craft allows is allowed, though REF-70 (lift_lag_chords 0) would refuse it
+    chords = tmp_path / "chords.toml"
+    chords.write_text(text.replace("lift_lag_chords = 0.0", "lift_lag_chords = 2.0"), encoding="utf-8")
+    args = cli_eval.build_parser().parse_args(["--craft", str(chords), "--hydro", "unsteady_lift=lag", "--sea",
+                                               "calm", "--duration-s", "5"])
+    cli_eval._validate(args)
+    assert args.hydro == {"unsteady_lift": "lag"}
+    with pytest.raises(SystemExit) as exc:
+        cli_eval.main(["--hydro", "unsteady_lift=lag", "--duration-s", "5", "--no-progress"])
+    assert exc.value.code == 2 and "--hydro: HydroParams.unsteady_lift='lag' needs" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("folder", ["ppo_residual_ss345", "ppo_residual_mirror_ss2345", "sac_residual_ss2345",
